@@ -1,0 +1,740 @@
+"""The case-file schema: one typed, frozen, documented tree of every key ispher reads.
+
+Units are SI. Every field has a default (or is required) and a description that names
+its unit and allowed range; the numeric bounds are pydantic constraints, and the
+"Allowed:" text of each description is generated from those same constraints so the
+two cannot drift apart. Lists in the YAML file become tuples here so that a ``Case``
+is immutable all the way down (and hashable while ``provenance`` is unset).
+
+Field validation is pydantic's; the geometric consistency checks (walls crossing,
+fluid outside the tank, probes away from walls, ...) are ``check_semantics`` at the
+bottom of this module. The loader (``load.py``) runs both and turns every problem into
+one ``CaseError``; constructing ``Case(...)`` directly runs both too and raises
+pydantic's ``ValidationError``.
+"""
+from __future__ import annotations
+
+import math
+import textwrap
+import types
+import typing
+from typing import Annotated, Any, Literal, Union
+
+import numpy as np
+from pydantic import (
+    BaseModel, BeforeValidator, ConfigDict, Field, ValidationInfo, field_validator,
+    model_validator,
+)
+from pydantic_core import PydanticCustomError, PydanticUndefined
+
+__all__ = [
+    "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
+    "Physics", "PPE", "FreeSurface", "Time", "Output", "Probe",
+    "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
+]
+
+Loc = tuple[Union[str, int], ...]
+"""A key path into the case: ``("probes", 0, "position")`` is ``probes[0].position``."""
+
+# Context flag: the loader runs the semantic checks itself (with file/--set sources).
+SKIP_SEMANTICS = "ispher_skip_semantics"
+
+
+# --------------------------------------------------------------------------- types
+def _not_bool_number(v: Any) -> Any:
+    # pydantic's lax mode reads true/false as 1/0; in a case file that is a mistake.
+    if isinstance(v, bool):
+        raise PydanticCustomError("bool_not_number", "a boolean is not a number")
+    return v
+
+
+def _not_bool_int(v: Any) -> Any:
+    if isinstance(v, bool):
+        raise PydanticCustomError("bool_not_int", "a boolean is not an integer")
+    return v
+
+
+Real = Annotated[float, BeforeValidator(_not_bool_number)]
+Integer = Annotated[int, BeforeValidator(_not_bool_int)]
+# Constraints go before the validator so the JSON schema shows minimum/maximum.
+PositiveReal = Annotated[float, Field(gt=0), BeforeValidator(_not_bool_number)]
+Vec2 = tuple[Real, Real]
+LayerCount = Annotated[int, Field(ge=1, le=10), BeforeValidator(_not_bool_int)]
+
+
+def _num(x: float) -> str:
+    return f"{x:g}"
+
+
+def _allowed_from(c: dict[str, Any]) -> str | None:
+    lo = ("ge", c["ge"]) if "ge" in c else ("gt", c["gt"]) if "gt" in c else None
+    hi = ("le", c["le"]) if "le" in c else ("lt", c["lt"]) if "lt" in c else None
+    sym = {"ge": ">=", "gt": ">", "le": "<=", "lt": "<"}
+    if lo and hi:
+        if lo[0] == "ge" and hi[0] == "le":
+            return f"{_num(lo[1])}..{_num(hi[1])}"
+        return f"{sym[lo[0]]} {_num(lo[1])} and {sym[hi[0]]} {_num(hi[1])}"
+    if lo:
+        return f"{sym[lo[0]]} {_num(lo[1])}"
+    if hi:
+        return f"{sym[hi[0]]} {_num(hi[1])}"
+    return None
+
+
+def _field(default: Any = PydanticUndefined, doc: str = "", *, unit: str | None = None,
+           allowed: str | None = None, default_factory: Any = None, **constraints: Any) -> Any:
+    """A pydantic Field whose description carries the unit and the allowed range.
+
+    ``allowed`` defaults to text generated from the ge/gt/le/lt constraints; unit and
+    allowed are also kept in the JSON schema (``unit``, ``allowed``) for error hints.
+    """
+    allowed = allowed or _allowed_from(constraints)
+    text = doc.strip()
+    if unit:
+        text += f" Unit: {unit}."
+    if allowed:
+        text += f" Allowed: {allowed}."
+    extra = {k: v for k, v in (("unit", unit), ("allowed", allowed)) if v}
+    kw: dict[str, Any] = dict(description=text, json_schema_extra=extra or None, **constraints)
+    if default_factory is not None:
+        return Field(default_factory=default_factory, **kw)
+    return Field(default, **kw)
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(
+        extra="forbid", frozen=True, allow_inf_nan=False, coerce_numbers_to_str=True,
+    )
+
+
+# --------------------------------------------------------------------------- sections
+class Fluid(_Model):
+    """Fluid properties."""
+
+    density: Real = _field(1000.0, "Rest density rho0 of the fluid.", unit="kg/m3", gt=0)
+    viscosity: Real = _field(
+        1.0e-6, "Kinematic viscosity nu (used when physics.viscosity is 'laminar').",
+        unit="m2/s", ge=0)
+    gravity: Vec2 = _field((0.0, -9.81), "Gravitational acceleration [gx, gy].", unit="m/s2")
+
+
+class Particles(_Model):
+    """Particle resolution."""
+
+    spacing: Real = _field(
+        ..., "Initial particle spacing D0 (fluid particles start on a square lattice).",
+        unit="m", gt=0)
+    smoothing_ratio: Real = _field(
+        1.3, "Smoothing length over particle spacing, h/D0; the kernel support is 2h.",
+        ge=1.0, le=2.0)
+
+
+class Tank(_Model):
+    """Open-top rectangular tank with its inner lower-left corner at (0, 0)."""
+
+    length: Real = _field(..., "Inner length of the tank; the floor runs from (0, 0) to "
+                          "(length, 0).", unit="m", gt=0)
+    height: Real = _field(..., "Height of the side walls; the top is open.", unit="m", gt=0)
+
+
+class Wall(_Model):
+    """A named solid boundary given as a polyline."""
+
+    name: str = _field(..., "Name of the wall, unique among walls ('tank' is reserved when "
+                       "geometry.tank is given).", min_length=1, allowed="a non-empty name")
+    points: tuple[Vec2, ...] = _field(
+        ..., "Vertices [[x0, y0], [x1, y1], ...] of the polyline; the fluid lies to the LEFT "
+        "of the direction of travel (walk the fluid's boundary counter-clockwise).",
+        unit="m", min_length=2, allowed="at least 2 points")
+
+
+class FluidBlock(_Model):
+    """A rectangle filled with fluid particles at the start.
+
+    Parts of a block on the solid side of a wall (e.g. under a sloping beach) are the
+    builder's to drop; a block must still lie inside the tank, if there is one.
+    """
+
+    name: str = _field("fluid", "Name of the block (for logs).")
+    origin: Vec2 = _field(..., "Lower-left corner [x, y] of the block.", unit="m")
+    size: tuple[PositiveReal, PositiveReal] = _field(
+        ..., "Width and height [w, h] of the block, each at least 2 * particles.spacing.",
+        unit="m", allowed="each > 0")
+
+
+class Geometry(_Model):
+    """Walls and the initial fluid."""
+
+    tank: Tank | None = _field(
+        None, "Shortcut for an open-top tank: the wall 'tank' through (0, height), (0, 0), "
+        "(length, 0), (length, height). null for none.")
+    walls: tuple[Wall, ...] = _field(
+        (), "Further walls as named polylines (obstacles, beaches, structures). Walls may "
+        "touch at an end point but must not cross or overlap.")
+    fluid_blocks: tuple[FluidBlock, ...] = _field(
+        ..., "Rectangles of fluid at t = 0; they must not overlap each other.",
+        min_length=1, allowed="at least one block")
+
+
+class Boundaries(_Model):
+    """Wall and dummy particles."""
+
+    wall_spacing_ratio: Real = _field(
+        1.0, "Spacing of wall and dummy particles over D0; below 1 is the reduced wall "
+        "spacing of thesis 3.6.1.2 that stops penetration.", ge=0.25, le=1.0)
+    dummy_layers: LayerCount | Literal["auto"] = _field(
+        "auto", "Layers of dummy particles behind the wall particle layer; 'auto' uses "
+        "enough layers to cover the kernel support 2h.", allowed="1..10 or 'auto'")
+    no_slip: bool = _field(True, "No-slip (true) or free-slip (false) walls.")
+
+
+class Physics(_Model):
+    """Which physical terms are switched on."""
+
+    viscosity: Literal["laminar", "none"] = _field(
+        "laminar", "Viscous term of the momentum equation: 'laminar' (thesis 2.34, Lo & "
+        "Shao 2002 / Morris form, nu = fluid.viscosity) or 'none'.")
+
+
+class PPE(_Model):
+    """Pressure Poisson equation and its solver."""
+
+    alpha: Real = _field(
+        0.05, "Weight of the density-invariant source term (thesis eq. 4.1): source = "
+        "alpha (rho0 - rho*)/(rho0 dt^2) + (1 - alpha) div(u*)/dt.", ge=0.0, le=1.0)
+    tol: Real = _field(1e-8, "Relative residual at which the PCG iteration stops.",
+                       ge=1e-14, le=1e-2)
+    max_iter: Integer = _field(500, "Maximum number of PCG iterations per solve.",
+                               ge=1, le=100000)
+    preconditioner: Literal["ruge_stuben", "smoothed_aggregation", "none"] = _field(
+        "ruge_stuben", "Preconditioner of the conjugate-gradient solve: pyamg algebraic "
+        "multigrid (Ruge-Stuben or smoothed aggregation) or none.")
+    density_source: Literal["compression", "full"] = _field(
+        "compression", "Density term of the source: 'compression' lets only rho* > rho0 "
+        "enter it (free-surface deficits do not pull particles together); 'full' is the "
+        "term as written in the thesis.")
+    on_failure: Literal["stop", "warn"] = _field(
+        "stop", "What a PPE solve that does not converge does: stop the run (status "
+        "'failed') or warn and continue.")
+
+
+class FreeSurface(_Model):
+    """Free-surface particle detection (p = 0 there)."""
+
+    beta: Real = _field(
+        0.95, "Density threshold: a particle with rho* < beta rho0 is on the free surface.",
+        ge=0.5, le=0.999)
+    div_r: Real = _field(
+        1.5, "Position-divergence threshold (Lee et al. 2008): div r below it marks a "
+        "free-surface particle.", ge=0.0, le=3.0)
+
+
+class Time(_Model):
+    """Time span and step control."""
+
+    end: Real = _field(..., "Simulated time at which the run stops.", unit="s", gt=0)
+    cfl: Real = _field(
+        0.1, "Courant number C in dt <= C D0 / Vmax (thesis 3.17); the main speed-accuracy "
+        "lever.", gt=0.0, le=1.0)
+    dt_max: PositiveReal | Literal["auto"] = _field(
+        "auto", "Upper bound of the adaptive time step (thesis 3.20); 'auto' leaves it to "
+        "the CFL and viscous limits (thesis 3.17-3.18).",
+        unit="s", allowed="> 0 or 'auto'")
+    dt_initial: PositiveReal | Literal["auto"] = _field(
+        "auto", "First time step, taken before any velocity exists; 'auto' lets the "
+        "time-step controller choose it.", unit="s", allowed="> 0 or 'auto'")
+
+
+class Output(_Model):
+    """What is written to the output directory."""
+
+    interval: Real = _field(0.01, "Time between particle snapshots.", unit="s", gt=0)
+    format: Literal["xdmf", "vtu", "both", "none"] = _field(
+        "xdmf", "Snapshot format: particles.xdmf + .h5, particles.pvd + .vtu, both, or none.")
+    probe_every: Integer = _field(1, "Sample the probes every N time steps.", ge=1)
+
+
+class Probe(_Model):
+    """A point sensor; its samples become a column of probes.csv."""
+
+    name: str = _field(..., "Name of the probe, unique; the probes.csv column header.",
+                       min_length=1, allowed="a non-empty name without commas, quotes or "
+                       "line breaks, not 't'")
+    type: Literal["pressure"] = _field(
+        "pressure", "What is measured: 'pressure' interpolates the pressure of the nearby "
+        "wall particles.")
+    position: Vec2 = _field(
+        ..., "Point [x, y] on a wall (within 2 * particles.spacing of a wall segment).",
+        unit="m")
+
+    @field_validator("name")
+    @classmethod
+    def _csv_safe(cls, v: str) -> str:
+        if any(c in v for c in ",\"'\n\r"):
+            raise ValueError("must not contain commas, quotes or line breaks "
+                             "(it becomes a probes.csv column header)")
+        if v.strip() == "t":
+            raise ValueError("'t' is the time column of probes.csv; choose another name")
+        return v
+
+
+class Case(_Model):
+    """A complete ispher case: every setting of one run. SI units throughout."""
+
+    name: str = _field("case", "Name of the case, used in logs.")
+    description: str = _field("", "Free text describing the case.")
+    fluid: Fluid = _field(default_factory=Fluid, doc=Fluid.__doc__ or "")
+    particles: Particles = _field(..., Particles.__doc__ or "")
+    geometry: Geometry = _field(..., Geometry.__doc__ or "")
+    boundaries: Boundaries = _field(default_factory=Boundaries, doc=Boundaries.__doc__ or "")
+    physics: Physics = _field(default_factory=Physics, doc=Physics.__doc__ or "")
+    ppe: PPE = _field(default_factory=PPE, doc=PPE.__doc__ or "")
+    free_surface: FreeSurface = _field(default_factory=FreeSurface,
+                                       doc=FreeSurface.__doc__ or "")
+    time: Time = _field(..., Time.__doc__ or "")
+    output: Output = _field(default_factory=Output, doc=Output.__doc__ or "")
+    probes: tuple[Probe, ...] = _field((), "Point sensors sampled during the run.")
+    provenance: dict[str, Any] | None = _field(
+        None, "Written by ispher into the resolved case file of a run (version, git hash, "
+        "command line); not read by the solver, so a resolved case can be re-run as is.")
+
+    @model_validator(mode="after")
+    def _semantics(self, info: ValidationInfo) -> "Case":
+        if info.context and info.context.get(SKIP_SEMANTICS):
+            return self
+        problems = check_semantics(geometry=self.geometry, particles=self.particles,
+                                   probes=self.probes, time=self.time)
+        if problems:
+            raise ValueError("; ".join(f"{format_loc(loc)}: {msg}" for loc, msg in problems))
+        return self
+
+
+# --------------------------------------------------------------------------- describe
+def format_loc(loc: Loc) -> str:
+    """``("probes", 0, "position")`` -> ``"probes[0].position"``."""
+    out = ""
+    for item in loc:
+        if isinstance(item, int):
+            out += f"[{item}]"
+        else:
+            out += f".{item}" if out else str(item)
+    return out or "(top level)"
+
+
+def _strip_annotated(tp: Any) -> Any:
+    while typing.get_origin(tp) is Annotated:
+        tp = typing.get_args(tp)[0]
+    return tp
+
+
+def _is_model(tp: Any) -> bool:
+    return isinstance(tp, type) and issubclass(tp, BaseModel)
+
+
+def _union_args(tp: Any) -> tuple[Any, ...] | None:
+    if typing.get_origin(tp) in (Union, types.UnionType):
+        return typing.get_args(tp)
+    return None
+
+
+def _model_in(tp: Any) -> type[BaseModel] | None:
+    """The model class of ``Model`` or ``Model | None``, else None."""
+    tp = _strip_annotated(tp)
+    if _is_model(tp):
+        return tp
+    args = _union_args(tp)
+    if args:
+        models = [a for a in args if _is_model(_strip_annotated(a))]
+        if len(models) == 1 and all(a is type(None) or a in models for a in args):
+            return _strip_annotated(models[0])
+    return None
+
+
+def _list_item(tp: Any) -> Any | None:
+    """Item type of ``tuple[X, ...]`` / ``list[X]``, else None."""
+    tp = _strip_annotated(tp)
+    origin, args = typing.get_origin(tp), typing.get_args(tp)
+    if origin is list and args:
+        return args[0]
+    if origin is tuple and len(args) == 2 and args[1] is Ellipsis:
+        return args[0]
+    return None
+
+
+def type_name(tp: Any) -> str:
+    """Readable name of an annotation, in YAML terms."""
+    tp = _strip_annotated(tp)
+    if tp is type(None):
+        return "null"
+    if typing.get_origin(tp) is Literal:
+        return " | ".join(repr(a) for a in typing.get_args(tp))
+    args = _union_args(tp)
+    if args:
+        return " | ".join(type_name(a) for a in args)
+    item = _list_item(tp)
+    if item is not None:
+        return f"list of {type_name(item)}"
+    origin = typing.get_origin(tp)
+    if origin is tuple:
+        return "[" + ", ".join(type_name(a) for a in typing.get_args(tp)) + "]"
+    if origin is dict:
+        return "mapping"
+    if _is_model(tp):
+        return tp.__name__.lower()
+    return getattr(tp, "__name__", str(tp))
+
+
+def _default_text(finfo: Any) -> str:
+    if finfo.is_required():
+        return "required"
+    if finfo.default_factory is not None:
+        return ""
+    d = finfo.default
+    if d is None:
+        return "null"
+    if isinstance(d, bool):
+        return "true" if d else "false"
+    if isinstance(d, tuple):
+        return "[" + ", ".join(repr(x) for x in d) + "]"
+    return repr(d)
+
+
+def _walk(model: type[BaseModel], prefix: str):
+    """Yield (dotted key, FieldInfo, annotation, is_section) for every key of the schema."""
+    for name, finfo in model.model_fields.items():
+        key = f"{prefix}{name}"
+        sub = _model_in(finfo.annotation)
+        item = _list_item(finfo.annotation)
+        item_model = _model_in(item) if item is not None else None
+        yield key, finfo, finfo.annotation, sub is not None or item_model is not None
+        if sub is not None:
+            yield from _walk(sub, key + ".")
+        elif item_model is not None:
+            yield from _walk(item_model, key + "[].")
+
+
+def describe_schema() -> str:
+    """Every key of the case file (dotted), its type, default and description."""
+    lines = ["ispher case file: every key, its type, default and meaning (SI units).",
+             "Lists are YAML sequences; 'walls[].name' is the name of each wall.", ""]
+    for key, finfo, ann, is_section in _walk(Case, ""):
+        default = _default_text(finfo)
+        tname = type_name(ann)
+        head = f"{key}: {tname}"
+        if default == "required":
+            head += " (required)"
+        elif default:
+            head += f" = {default}"
+        if is_section and _model_in(ann) is not None:
+            head = f"{key}: section" + (" (required)" if default == "required" else
+                                        " or null = null" if default == "null" else "")
+        if is_section:
+            lines.append("")
+        lines.append(head)
+        for part in textwrap.wrap(finfo.description or "", width=84, break_on_hyphens=False):
+            lines.append("    " + part)
+    return "\n".join(lines) + "\n"
+
+
+# --------------------------------------------------------------------------- geometry
+def _tank_points(tank: Tank) -> np.ndarray:
+    L, H = tank.length, tank.height
+    return np.array([[0.0, H], [0.0, 0.0], [L, 0.0], [L, H]], dtype=float)
+
+
+def wall_polylines(case: Case | Geometry) -> list[tuple[str, np.ndarray]]:
+    """Named wall polylines (each an (n, 2) float array), the tank first if there is one.
+
+    The tank is ``("tank", [[0, H], [0, 0], [L, 0], [L, H]])``. Fluid lies to the left
+    of each polyline's direction of travel, i.e. on the side of the normal (-dy, dx).
+    """
+    geo = case.geometry if isinstance(case, Case) else case
+    out: list[tuple[str, np.ndarray]] = []
+    if geo.tank is not None:
+        out.append(("tank", _tank_points(geo.tank)))
+    out += [(w.name, np.asarray(w.points, dtype=float)) for w in geo.walls]
+    return out
+
+
+def _cross2(a: np.ndarray, b: np.ndarray) -> float:
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
+def _segment_contact(p1, p2, q1, q2, tol):
+    """How segments p1-p2 and q1-q2 meet: None, or (kind, point, t, u).
+
+    kind is 'cross' (interiors cross), 'touch' (they meet at an end point of at least
+    one of them) or 'overlap' (collinear with a common stretch longer than tol);
+    t, u in [0, 1] locate the point along p and q.
+    """
+    d, e = p2 - p1, q2 - q1
+    ld, le = math.hypot(*d), math.hypot(*e)
+    if ld <= tol or le <= tol:
+        return None
+    r = q1 - p1
+    denom = _cross2(d, e)
+    if abs(denom) <= 1e-12 * ld * le:
+        if abs(_cross2(d, r)) / ld > tol:
+            return None
+        s0, s1 = float(np.dot(r, d)) / ld, float(np.dot(q2 - p1, d)) / ld
+        lo, hi = max(0.0, min(s0, s1)), min(ld, max(s0, s1))
+        if hi - lo > tol:
+            mid = p1 + d * (0.5 * (lo + hi) / ld)
+            return "overlap", mid, 0.5 * (lo + hi) / ld, 0.5
+        if hi - lo >= -tol:
+            x = p1 + d * (lo / ld)
+            u = float(np.dot(x - q1, e)) / le**2
+            return "touch", x, lo / ld, min(max(u, 0.0), 1.0)
+        return None
+    t = _cross2(r, e) / denom
+    u = _cross2(r, d) / denom
+    if t < -tol / ld or t > 1 + tol / ld or u < -tol / le or u > 1 + tol / le:
+        return None
+    t, u = min(max(t, 0.0), 1.0), min(max(u, 0.0), 1.0)
+    at_p_end = t * ld <= tol or (1 - t) * ld <= tol
+    at_q_end = u * le <= tol or (1 - u) * le <= tol
+    return ("touch" if at_p_end or at_q_end else "cross"), p1 + t * d, t, u
+
+
+def _passes_through(P: np.ndarray, i: int, t: float, q1, q2, u: float, tol: float) -> bool:
+    """Does polyline P, touching segment q1-q2 with its interior vertex, go across it?"""
+    ld = math.hypot(*(P[i + 1] - P[i]))
+    le = math.hypot(*(q2 - q1))
+    k = i if t * ld <= tol else i + 1 if (1 - t) * ld <= tol else None
+    if k is None or not 0 < k < len(P) - 1:
+        return False
+    if u * le <= tol or (1 - u) * le <= tol:
+        return False  # vertex on vertex: allowed (joined walls)
+    e = (q2 - q1) / le
+    s_prev, s_next = _cross2(e, P[k - 1] - q1), _cross2(e, P[k + 1] - q1)
+    return (s_prev > tol and s_next < -tol) or (s_prev < -tol and s_next > tol)
+
+
+def _walls_contact(P: np.ndarray, Q: np.ndarray, tol: float):
+    for i in range(len(P) - 1):
+        for j in range(len(Q) - 1):
+            c = _segment_contact(P[i], P[i + 1], Q[j], Q[j + 1], tol)
+            if c is None:
+                continue
+            kind, x, t, u = c
+            if kind == "touch":
+                if not (_passes_through(P, i, t, Q[j], Q[j + 1], u, tol)
+                        or _passes_through(Q, j, u, P[i], P[i + 1], t, tol)):
+                    continue
+                kind = "cross"
+            return kind, x
+    return None
+
+
+def _self_contact(P: np.ndarray, tol: float):
+    m = len(P) - 1
+    closed = len(P) >= 4 and math.hypot(*(P[0] - P[-1])) <= tol
+    for i in range(m):
+        for j in range(i + 1, m):
+            c = _segment_contact(P[i], P[i + 1], P[j], P[j + 1], tol)
+            if c is None:
+                continue
+            kind, x = c[0], c[1]
+            neighbours = j == i + 1 or (closed and i == 0 and j == m - 1)
+            if neighbours and kind != "overlap":
+                continue
+            return kind, x, i, j
+    return None
+
+
+def _pt(x: np.ndarray) -> str:
+    return f"({_num(float(x[0]))}, {_num(float(x[1]))})"
+
+
+def _nearest_wall(p: np.ndarray, polys: list[np.ndarray]) -> tuple[float, int]:
+    """(distance from p to the nearest wall segment, index of that wall)."""
+    best = (math.inf, -1)
+    for w, P in enumerate(polys):
+        a, d = P[:-1], P[1:] - P[:-1]
+        l2 = np.einsum("ij,ij->i", d, d)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.clip(np.einsum("ij,ij->i", p - a, d) / l2, 0.0, 1.0)
+        t = np.where(l2 > 0, t, 0.0)
+        dist = float(np.min(np.hypot(*(p - (a + t[:, None] * d)).T)))
+        if dist < best[0]:
+            best = (dist, w)
+    return best
+
+
+_RAY_DIRS = np.array([[math.cos(a), math.sin(a)]
+                      for a in 0.1234 + 2 * math.pi * np.arange(16) / 16])
+
+
+def _solid_side_hit(p: np.ndarray, polys: list[np.ndarray]) -> int | None:
+    """Index of a wall that p sees from its solid (right) side, or None.
+
+    Rays are cast in 16 directions; for each, the first wall segment hit tells which
+    side of that wall p is on. One solid-side hit makes p solid: a point inside an
+    obstacle standing on the tank floor sees the floor from the fluid side but the
+    obstacle from the solid side, and is solid.
+    """
+    for r in _RAY_DIRS:
+        best_s, best = math.inf, None
+        for w, P in enumerate(polys):
+            a, d = P[:-1], P[1:] - P[:-1]
+            denom = r[0] * d[:, 1] - r[1] * d[:, 0]
+            ap = a - p
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s_ray = (ap[:, 0] * d[:, 1] - ap[:, 1] * d[:, 0]) / denom
+                t_seg = (ap[:, 0] * r[1] - ap[:, 1] * r[0]) / denom
+            ok = (np.abs(denom) > 1e-300) & (s_ray > 0) & (t_seg >= 0) & (t_seg <= 1)
+            if not ok.any():
+                continue
+            k = int(np.argmin(np.where(ok, s_ray, np.inf)))
+            if s_ray[k] < best_s:
+                best_s, best = float(s_ray[k]), (w, _cross2(d[k], p - a[k]))
+        if best is not None and best[1] < 0:  # p is right of the segment it sees first
+            return best[0]
+    return None
+
+
+_Walls = list[tuple[Loc, str, np.ndarray]]
+
+
+def _wall_problems(geometry: Geometry, walls: _Walls, tol: float) -> list[tuple[Loc, str]]:
+    out: list[tuple[Loc, str]] = []
+    if not walls:
+        out.append((("geometry",), "no walls: give geometry.tank or at least one entry in "
+                    "geometry.walls"))
+    seen: dict[str, int] = {}
+    for i, w in enumerate(geometry.walls):
+        loc = ("geometry", "walls", i, "name")
+        if geometry.tank is not None and w.name == "tank":
+            out.append((loc, "= 'tank': the name 'tank' is reserved for geometry.tank; "
+                        "choose another name"))
+        elif w.name in seen:
+            out.append((loc, f"= {w.name!r}: duplicate wall name (also "
+                        f"geometry.walls[{seen[w.name]}].name); wall names must be unique"))
+        else:
+            seen[w.name] = i
+    for loc, name, P in walls:
+        for k in range(1, len(P)):
+            if math.hypot(*(P[k] - P[k - 1])) <= tol:
+                out.append((loc + ("points", k), f"wall {name!r}: point {k} repeats point "
+                            f"{k - 1} {_pt(P[k])} (zero-length segment)"))
+        c = _self_contact(P, tol)
+        if c is not None:
+            kind, x, i, j = c
+            what = "overlaps itself" if kind == "overlap" else "crosses itself"
+            out.append((loc + ("points",), f"wall {name!r} {what} at {_pt(x)} (segments {i} "
+                        f"and {j}); a wall must be a simple polyline"))
+    for b in range(len(walls)):
+        for a in range(b):
+            c = _walls_contact(walls[a][2], walls[b][2], tol)
+            if c is not None:
+                what = "overlaps" if c[0] == "overlap" else "crosses"
+                out.append((walls[b][0] + ("points",),
+                            f"wall {walls[b][1]!r} {what} wall {walls[a][1]!r} "
+                            f"({format_loc(walls[a][0])}) at {_pt(c[1])}; walls may only "
+                            "touch at an end point"))
+    return out
+
+
+def _block_problems(geometry: Geometry, walls: _Walls, spacing: float | None,
+                    tol: float) -> list[tuple[Loc, str]]:
+    out: list[tuple[Loc, str]] = []
+    blocks, tank = geometry.fluid_blocks, geometry.tank
+    polys = [p for _, _, p in walls]
+    for i, blk in enumerate(blocks):
+        loc: Loc = ("geometry", "fluid_blocks", i)
+        (x0, y0), (w, h) = blk.origin, blk.size
+        x1, y1 = x0 + w, y0 + h
+        rect = f"[{_num(x0)}, {_num(x1)}] x [{_num(y0)}, {_num(y1)}]"
+        if spacing is not None and (w < 2 * spacing - tol or h < 2 * spacing - tol):
+            side = "width" if w < 2 * spacing - tol else "height"
+            out.append((loc + ("size",), f"= [{_num(w)}, {_num(h)}]: block {blk.name!r} is "
+                        f"smaller than 2 * particles.spacing = {_num(2 * spacing)} m in "
+                        f"{side}; each side must be at least 2 * spacing"))
+        if tank is not None and (x0 < -tol or y0 < -tol or x1 > tank.length + tol
+                                 or y1 > tank.height + tol):
+            out.append((loc, f"block {blk.name!r} {rect} is not inside the tank "
+                        f"[0, {_num(tank.length)}] x [0, {_num(tank.height)}] "
+                        "(geometry.tank.length x height)"))
+            continue
+        if polys:
+            # A block partly on the solid side (e.g. under a sloping beach) is fine: the
+            # builder drops those particles. Entirely on the solid side is a mistake.
+            samples = [np.array([x0 + fx * w, y0 + fy * h])
+                       for fx in (0.25, 0.5, 0.75) for fy in (0.25, 0.5, 0.75)]
+            hits = [_solid_side_hit(p, polys) for p in samples]
+            if all(hit is not None for hit in hits):
+                out.append((loc, f"block {blk.name!r} {rect} lies on the solid side of wall "
+                            f"{walls[hits[4]][1]!r} (the fluid must be to the left of each "
+                            "wall's direction of travel)"))
+    for j in range(len(blocks)):
+        for i in range(j):
+            (ax, ay), (aw, ah) = blocks[i].origin, blocks[i].size
+            (bx, by), (bw, bh) = blocks[j].origin, blocks[j].size
+            ox = min(ax + aw, bx + bw) - max(ax, bx)
+            oy = min(ay + ah, by + bh) - max(ay, by)
+            if ox > tol and oy > tol:
+                out.append((("geometry", "fluid_blocks", j),
+                            f"block {blocks[j].name!r} overlaps geometry.fluid_blocks[{i}] "
+                            f"({blocks[i].name!r}) on an area of {_num(ox)} m x {_num(oy)} m; "
+                            "fluid blocks may touch but not overlap"))
+    return out
+
+
+def _probe_problems(probes: tuple[Probe, ...], walls: _Walls | None,
+                    spacing: float | None) -> list[tuple[Loc, str]]:
+    out: list[tuple[Loc, str]] = []
+    seen: dict[str, int] = {}
+    for i, pr in enumerate(probes):
+        if pr.name in seen:
+            out.append((("probes", i, "name"), f"= {pr.name!r}: duplicate probe name (also "
+                        f"probes[{seen[pr.name]}].name); probe names must be unique (they "
+                        "are the probes.csv columns)"))
+        else:
+            seen[pr.name] = i
+        if walls and spacing is not None:
+            dist, w = _nearest_wall(np.asarray(pr.position, dtype=float),
+                                    [p for _, _, p in walls])
+            if dist > 2 * spacing:
+                x, y = pr.position
+                out.append((("probes", i, "position"),
+                            f"= [{_num(x)}, {_num(y)}]: probe {pr.name!r} is {dist:.4g} m from "
+                            f"the nearest wall ({walls[w][1]!r}); a pressure probe reads wall "
+                            "pressure and must lie within 2 * particles.spacing = "
+                            f"{_num(2 * spacing)} m of a wall segment"))
+    return out
+
+
+def check_semantics(*, geometry: Geometry | None = None, particles: Particles | None = None,
+                    probes: tuple[Probe, ...] | None = None,
+                    time: Time | None = None) -> list[tuple[Loc, str]]:
+    """Consistency checks across fields, as (key path, message) pairs.
+
+    Walls: at least one; unique names; no zero-length segments or self-crossings; no
+    two walls crossing or overlapping (touching at an end point is fine). Fluid blocks:
+    at least 2 * spacing per side, inside the tank, not entirely on the solid side of
+    a wall, not overlapping each other. Probes: unique names, within 2 * spacing of a
+    wall. Time: dt_initial <= dt_max. Any argument may be None (its section failed
+    field validation): the checks needing it are skipped and the others still run, so
+    one message can list everything.
+    """
+    out: list[tuple[Loc, str]] = []
+    spacing = particles.spacing if particles is not None else None
+    walls: _Walls | None = None
+    if geometry is not None:
+        walls = [(("geometry", "tank"), "tank", _tank_points(geometry.tank))] \
+            if geometry.tank is not None else []
+        walls += [(("geometry", "walls", i), w.name, np.asarray(w.points, dtype=float))
+                  for i, w in enumerate(geometry.walls)]
+        extent = [p for _, _, p in walls] + [np.array([b.origin, np.add(b.origin, b.size)])
+                                             for b in geometry.fluid_blocks]
+        scale = max((float(np.max(np.abs(p))) for p in extent), default=1.0)
+        tol = 1e-9 * max(scale, 1e-6)  # geometry typed in decimal: allow round-off only
+        out += _wall_problems(geometry, walls, tol)
+        out += _block_problems(geometry, walls, spacing, tol)
+    if probes is not None:
+        out += _probe_problems(probes, walls, spacing)
+    if time is not None and isinstance(time.dt_max, float) and isinstance(time.dt_initial, float):
+        if time.dt_initial > time.dt_max:
+            out.append((("time", "dt_initial"), f"= {time.dt_initial!r}: must be <= "
+                        f"time.dt_max = {time.dt_max!r} s"))
+    return out

@@ -1,0 +1,4 @@
+"""numba kernels: plain functions of arrays and scalars (no classes, no I/O, no YAML).
+
+All JIT flags live in :mod:`ispher.engine.jit`.
+"""

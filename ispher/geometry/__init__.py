@@ -1,0 +1,1 @@
+"""Geometry: fluid lattices, wall and dummy particle layers, and the built scene."""

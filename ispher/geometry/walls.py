@@ -1,0 +1,127 @@
+"""Wall particles on polylines and dummy particles behind them (thesis 3.6.1, Shao & Lo 2003).
+
+Convention: the fluid lies to the *left* of a polyline's direction of travel, so
+the wall normal (into the fluid) is the left normal ``(-t_y, t_x)``. One layer of
+wall particles sits on the line at spacing ``D_w`` (``wall_spacing_ratio * D0``,
+reduced spacing of thesis 3.6.1.2 when below 1); dummy layers at multiples of
+``D_w`` behind it fill the kernel support. At interior vertices the dummy rows are
+extended past the corner, then candidates that duplicate another particle or fall
+on the fluid side of any wall are dropped, which fills concave corners and trims
+convex ones for any wall angle.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+
+@dataclass(frozen=True)
+class WallParticles:
+    x_wall: np.ndarray  # (nw, 2)
+    normal: np.ndarray  # (nw, 2) unit, into the fluid
+    wall_name: np.ndarray  # (nw,) index into names
+    x_dummy: np.ndarray  # (nd, 2)
+    dummy_wall: np.ndarray  # (nd,) index of the wall particle a dummy copies its pressure from
+    names: tuple[str, ...]
+
+
+def _segments(polylines):
+    segs = []
+    for w, (_, pts) in enumerate(polylines):
+        pts = np.asarray(pts, float)
+        for i in range(len(pts) - 1):
+            segs.append((w, i, pts[i], pts[i + 1], len(pts)))
+    return segs
+
+
+def signed_side(points, polylines):
+    """Signed distance of ``points`` to the nearest wall line (> 0 on the fluid side).
+
+    At a vertex the nearest point is shared by two segments; the side is then
+    taken from the sum of their normals (pseudo-normal).
+    """
+    points = np.atleast_2d(points)
+    best_d = np.full(len(points), np.inf)
+    best_side = np.zeros(len(points))
+    for _, pts in polylines:
+        pts = np.asarray(pts, float)
+        t = pts[1:] - pts[:-1]
+        length = np.linalg.norm(t, axis=1)
+        t = t / length[:, None]
+        nrm = np.column_stack([-t[:, 1], t[:, 0]])
+        vertex_n = np.zeros_like(pts)
+        vertex_n[:-1] += nrm
+        vertex_n[1:] += nrm
+        for i in range(len(t)):
+            rel = points - pts[i]
+            s = np.clip(rel @ t[i], 0.0, length[i])
+            q = pts[i] + s[:, None] * t[i]
+            d = np.linalg.norm(points - q, axis=1)
+            n_use = np.where((s <= 0.0)[:, None], vertex_n[i], np.where((s >= length[i])[:, None], vertex_n[i + 1], nrm[i]))
+            side = np.einsum("ij,ij->i", points - q, n_use)
+            closer = d < best_d - 1e-12
+            best_d = np.where(closer, d, best_d)
+            best_side = np.where(closer, np.sign(side) * d, best_side)
+    return best_side
+
+
+def build_walls(polylines, *, spacing: float, n_layers: int) -> WallParticles:
+    """Wall and dummy particles for named polylines ``[(name, (k, 2) points), ...]``.
+
+    Each segment is cut into ``m = round(L / D_w)`` cells; particles sit at the
+    cell centres, the wall layer half a spacing behind the line and the dummy
+    layers ``k + 1/2`` spacings behind it. A fluid lattice that starts on the line
+    (first row D0/2 in front of it) thus continues the wall lattice without a gap
+    or an overlap, so wall particles have rho0 at rest and the density source is
+    not polluted at walls. The wall line itself is the physical wall.
+    """
+    rows = []  # (points, normals, wall index, priority)
+    for w, (_, pts) in enumerate(polylines):
+        pts = np.asarray(pts, float)
+        nseg = len(pts) - 1
+        for i in range(nseg):
+            a, b = pts[i], pts[i + 1]
+            length = float(np.linalg.norm(b - a))
+            t = (b - a) / length
+            n = np.array([-t[1], t[0]])
+            m = max(int(round(length / spacing)), 1)
+            ds = length / m
+            lo = -(n_layers + 1) if i > 0 else 0
+            hi = m + (n_layers + 1) if i < nseg - 1 else m
+            j = np.arange(lo, hi)
+            inside = (j >= 0) & (j < m)
+            for k in range(n_layers + 1):
+                p = a + ((j + 0.5) * ds)[:, None] * t - (k + 0.5) * ds * n
+                priority = np.where(inside & (k == 0), 0, 1 + k)
+                rows.append((p, np.repeat(n[None, :], len(j), axis=0), np.full(len(j), w), priority))
+    pts = np.concatenate([r[0] for r in rows])
+    nrm = np.concatenate([r[1] for r in rows])
+    wid = np.concatenate([r[2] for r in rows])
+    pri = np.concatenate([r[3] for r in rows])
+    # wall particles first, then dummies layer by layer; drop fluid-side candidates, then duplicates
+    order = np.argsort(pri, kind="stable")
+    pts, nrm, wid, pri = pts[order], nrm[order], wid[order], pri[order]
+    ok = (pri == 0) | (signed_side(pts, polylines) < -0.25 * spacing)
+    pts, nrm, wid, pri = pts[ok], nrm[ok], wid[ok], pri[ok]
+    keep = _dedupe(pts, 0.5 * spacing)
+    pts, nrm, wid, pri = pts[keep], nrm[keep], wid[keep], pri[keep]
+    is_wall = pri == 0
+    xw, xd = pts[is_wall], pts[~is_wall]
+    _, nearest = cKDTree(xw).query(xd) if len(xd) else (None, np.zeros(0, np.int64))
+    return WallParticles(xw, nrm[is_wall], wid[is_wall], xd, np.asarray(nearest, np.int64),
+                         tuple(name for name, _ in polylines))
+
+
+def _dedupe(points, radius):
+    """Indices of the points kept by greedy removal of any point closer than ``radius`` to an earlier kept one."""
+    pairs = cKDTree(points).query_pairs(radius, output_type="ndarray")
+    if not len(pairs):
+        return np.arange(len(points))
+    pairs = pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))]
+    removed = np.zeros(len(points), bool)
+    for i, j in pairs:  # sorted by i: when i comes up, its own fate is settled
+        if not removed[i]:
+            removed[j] = True
+    return np.flatnonzero(~removed)

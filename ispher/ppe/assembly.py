@@ -1,0 +1,192 @@
+"""Shao & Lo (2003) PPE Laplacian assembled directly into CSR (thesis eq. 2.36).
+
+``div(grad P / rho)_a = sum_b m_b 8/(rho_a + rho_b)^2 P_ab (r_ab . grad_a W_ab)/(|r_ab|^2 + eta^2)``.
+With rho0 on the left (as the thesis does) and ``V = m / rho0`` this is
+``L_a(P) = (2/rho0) sum_b V_b F_ab (P_a - P_b)``, ``F_ab = r dW/dr / (r^2 + eta^2) < 0``.
+Row ``a`` is multiplied by its volume ``V_a``; the coefficient
+``k_ab = -2 V_a V_b F_ab / rho0 >= 0`` is then symmetric in a, b whatever the
+particle masses (so a reduced wall spacing keeps the matrix symmetric), and
+
+    M P = -V * source,   M_aa = sum_b k_ab,   M_ab = -k_ab  (b unknown)
+
+where ``b`` runs over fluid and wall particles (the unknowns and the Dirichlet
+free-surface particles, P = 0); dummy particles are not in the Laplacian (their
+pressure is the wall particle's, used only in the gradient). M is an M-matrix,
+symmetric and positive definite on every connected component that touches a
+Dirichlet particle; components that do not (a closed box) are pinned by
+:func:`pin_unanchored_components`.
+"""
+import numpy as np
+
+from ..engine.jit import jit, jit_parallel, prange
+from ..engine.kernel import dwdr_cubic
+
+
+@jit_parallel
+def _row_counts(x, n_centre, offsets, indices, row_of, support2):
+    n_rows = 0
+    for a in range(n_centre):
+        if row_of[a] >= 0:
+            n_rows += 1
+    counts = np.zeros(n_rows, np.int64)
+    for a in prange(n_centre):
+        ra = row_of[a]
+        if ra < 0:
+            continue
+        k = 1
+        for j in range(offsets[a], offsets[a + 1]):
+            b = indices[j]
+            if b >= n_centre or row_of[b] < 0:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            if dx * dx + dy * dy < support2:
+                k += 1
+        counts[ra] = k
+    return counts
+
+
+@jit_parallel
+def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, full_sum):
+    nnz = indptr[indptr.shape[0] - 1]
+    cols = np.empty(nnz, np.int32)
+    vals = np.empty(nnz)
+    anchor = np.zeros(indptr.shape[0] - 1)
+    support2 = 4.0 * h * h
+    for a in prange(n_centre):
+        ra = row_of[a]
+        if ra < 0:
+            continue
+        start = indptr[ra]
+        k = start + 1
+        diag = 0.0
+        dirichlet = 0.0
+        present = 0.0
+        for j in range(offsets[a], offsets[a + 1]):
+            b = indices[j]
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r2 = dx * dx + dy * dy
+            if r2 >= support2 or r2 <= 0.0:
+                continue
+            r = np.sqrt(r2)
+            kab = -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
+            present += kab
+            if b >= n_centre:
+                continue
+            diag += kab
+            rb = row_of[b]
+            if rb >= 0:
+                cols[k] = rb
+                vals[k] = -kab
+                k += 1
+            else:
+                dirichlet += kab
+        if full_sum > 0.0:
+            # kernel support missing beyond the free surface is air at P = 0
+            air = full_sum * volume[a] - present
+            if air > 0.0:
+                diag += air
+                dirichlet += air
+        cols[start] = ra
+        vals[start] = diag
+        anchor[ra] = dirichlet
+        # insertion sort of the row by column (canonical CSR for pyamg)
+        for i in range(start + 1, k):
+            c = cols[i]
+            v = vals[i]
+            m = i - 1
+            while m >= start and cols[m] > c:
+                cols[m + 1] = cols[m]
+                vals[m + 1] = vals[m]
+                m -= 1
+            cols[m + 1] = c
+            vals[m + 1] = v
+    return cols, vals, anchor
+
+
+def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, full_sum=0.0):
+    """CSR arrays ``(indptr, cols, vals)`` of M and the Dirichlet weight of each row.
+
+    ``row_of[a]`` is the unknown index of centre ``a`` (rows numbered in centre
+    order), or -1 for a Dirichlet (free-surface) particle.
+    """
+    counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h)
+    indptr = np.zeros(counts.shape[0] + 1, np.int64)
+    np.cumsum(counts, out=indptr[1:])
+    cols, vals, anchor = _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr,
+                                    full_sum)
+    return indptr, cols, vals, anchor
+
+
+@jit
+def unanchored_rows(indptr, cols, anchor):
+    """Rows not connected (through the matrix graph) to any row with a Dirichlet neighbour.
+
+    Returns one representative row per such connected component (breadth-first search).
+    """
+    n = indptr.shape[0] - 1
+    seen = np.zeros(n, np.bool_)
+    queue = np.empty(n, np.int64)
+    head = 0
+    tail = 0
+    for i in range(n):
+        if anchor[i] > 0.0:
+            seen[i] = True
+            queue[tail] = i
+            tail += 1
+    while head < tail:
+        i = queue[head]
+        head += 1
+        for k in range(indptr[i], indptr[i + 1]):
+            j = cols[k]
+            if not seen[j]:
+                seen[j] = True
+                queue[tail] = j
+                tail += 1
+    reps = []
+    for s in range(n):
+        if seen[s]:
+            continue
+        reps.append(s)
+        seen[s] = True
+        head = tail = 0
+        queue[tail] = s
+        tail += 1
+        while head < tail:
+            i = queue[head]
+            head += 1
+            for k in range(indptr[i], indptr[i + 1]):
+                j = cols[k]
+                if not seen[j]:
+                    seen[j] = True
+                    queue[tail] = j
+                    tail += 1
+    out = np.empty(len(reps), np.int64)
+    for i in range(len(reps)):
+        out[i] = reps[i]
+    return out
+
+
+@jit
+def pin_rows(indptr, cols, vals, rhs, pinned):
+    """Fix P = 0 at the ``pinned`` rows, keeping the matrix symmetric.
+
+    The row becomes the identity row, the matching column entries are zeroed
+    (harmless as the pinned value is 0), and the right-hand side is zeroed there.
+    This removes the constant null space of a component with no free surface
+    deterministically (pressure measured from that particle).
+    """
+    n = indptr.shape[0] - 1
+    is_pinned = np.zeros(n, np.bool_)
+    for r in pinned:
+        is_pinned[r] = True
+    for i in range(n):
+        for k in range(indptr[i], indptr[i + 1]):
+            j = cols[k]
+            if is_pinned[i]:
+                vals[k] = 1.0 if j == i else 0.0
+            elif is_pinned[j]:
+                vals[k] = 0.0
+    for r in pinned:
+        rhs[r] = 0.0

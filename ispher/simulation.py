@@ -1,0 +1,241 @@
+"""The run: time, adaptive Δt, output schedule, probes, guards and the files of DESIGN.md.
+
+State (:class:`ispher.particles.Particles`), the step (:class:`ispher.step.ISPHStep`)
+and the run (:class:`Simulation`) are separate: the step does no I/O; the run
+owns the clock and the output directory.
+
+Time step (thesis eq. 3.17-3.20): ``dt_lim = min(C D0 / V_max, 0.1 D0^2 / nu)``;
+after each step the next one is ``0.9 dt`` if the step exceeded the limit, else
+``1.1 dt``, never above ``time.dt_max`` (``auto``: ``C D0 / sqrt(g H)``, H the
+tallest fluid block, so a fluid at rest still steps at the speed of its gravity
+waves).
+"""
+from __future__ import annotations
+
+import datetime as _dt
+import math
+import os
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import __version__
+
+
+@dataclass
+class RunResult:
+    status: str
+    reason: str | None
+    summary: dict
+    out_dir: Path | None
+
+
+def git_revision() -> str | None:
+    try:
+        here = Path(__file__).resolve().parent
+        out = subprocess.run(["git", "-C", str(here), "rev-parse", "--short", "HEAD"],
+                             capture_output=True, text=True, timeout=5)
+        return out.stdout.strip() or None
+    except (OSError, subprocess.SubprocessError):
+        return None
+
+
+class Progress:
+    """One status line on a terminal (rewritten in place); a line per 10 % otherwise; nothing when quiet."""
+
+    def __init__(self, t_end: float, *, enabled: bool, stream=sys.stderr):
+        self.t_end = t_end
+        self.enabled = enabled
+        self.stream = stream
+        self.tty = enabled and stream.isatty()
+        self._last = 0.0
+        self._next_fraction = 0.1
+        self._t0 = time.perf_counter()
+
+    def update(self, *, t, dt, step, iters):
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        frac = t / self.t_end
+        if self.tty and now - self._last < 0.25 and frac < 1.0:
+            return
+        if not self.tty and frac < self._next_fraction:
+            return
+        self._last = now
+        wall = now - self._t0
+        rate = t / wall if wall > 0 else 0.0
+        eta = (self.t_end - t) / rate if rate > 0 else float("inf")
+        line = (f"t = {t:.4f} / {self.t_end:g} s  ({100 * frac:5.1f} %)  dt = {dt:.2e} s  step {step}  "
+                f"PPE {iters} it  {step / wall if wall > 0 else 0:.1f} steps/s  ETA {eta:.0f} s")
+        if self.tty:
+            self.stream.write("\r" + line + "   ")
+        else:
+            self.stream.write(line + "\n")
+            while self._next_fraction <= frac:
+                self._next_fraction += 0.1
+        self.stream.flush()
+
+    def close(self):
+        if self.tty:
+            self.stream.write("\n")
+            self.stream.flush()
+
+
+class Simulation:
+    """Build the scene of a case and run it to ``time.end``, writing into ``out_dir`` (None: no files)."""
+
+    def __init__(self, case, *, out_dir: str | os.PathLike | None = None, progress: bool = True,
+                 command: str | None = None):
+        from .geometry.build import build
+        from .step import ISPHStep
+
+        self.case = case
+        self.out_dir = Path(out_dir) if out_dir is not None else None
+        self.command = command
+        t0 = time.perf_counter()
+        self.particles, self.scene = build(case)
+        self.stepper = ISPHStep(case, self.particles, self.scene)
+        self.build_s = time.perf_counter() - t0
+        self.progress = Progress(case.time.end, enabled=progress)
+        d0 = case.particles.spacing
+        g = float(np.linalg.norm(case.fluid.gravity)) or 9.81
+        self.cfl = case.time.cfl
+        self.dt_max = (self.cfl * d0 / math.sqrt(g * self.scene.fluid_height)
+                       if case.time.dt_max == "auto" else float(case.time.dt_max))
+        self.dt = 0.1 * self.dt_max if case.time.dt_initial == "auto" else float(case.time.dt_initial)
+        self.dt_viscous = 0.1 * d0 * d0 / case.fluid.viscosity if case.fluid.viscosity > 0 else math.inf
+        self.t = 0.0
+        self.n_steps = 0
+        self.probe_names = [p.name for p in case.probes]
+        self.series = {"t": [], **{n: [] for n in self.probe_names}}
+        self.diag_names = ["dt", "E_den", "E_div", "ppe_iterations", "ppe_residual", "n_free_surface", "v_max",
+                           "wall_crossings"]
+        self.diag = {k: [] for k in self.diag_names}
+        self.output_s = 0.0
+        self.probe_s = 0.0
+
+    # -- sampling ------------------------------------------------------------
+    def probe_values(self):
+        p = self.particles.p
+        return [float(p[pr.wall_index] @ pr.weight) for pr in self.scene.probes]
+
+    def point_data(self):
+        P = self.particles
+        return {"pressure": P.p, "velocity": P.u, "density": P.rho, "kind": P.kind.astype(np.int32),
+                "free_surface": P.free_surface.astype(np.int32), "id": P.id}
+
+    def write_frame(self, writers):
+        t0 = time.perf_counter()
+        for w in writers:
+            w.write(self.t, self.particles.x, self.point_data())
+        self.output_s += time.perf_counter() - t0
+
+    # -- the run -------------------------------------------------------------
+    def run(self) -> RunResult:
+        from .io import ProbeCsvWriter, build_summary, make_particle_writers, write_summary, write_text_atomic
+        from .step import SimulationFailed
+
+        case = self.case
+        wall0 = time.perf_counter()
+        writers, probe_csv, diag_csv = [], None, None
+        if self.out_dir is not None:
+            from .case import dump_case
+
+            self.out_dir.mkdir(parents=True, exist_ok=True)
+            provenance = {"ispher_version": __version__, "git": git_revision(),
+                          "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
+                          "command": self.command}
+            write_text_atomic(self.out_dir / "case.yaml", dump_case(case, extra=provenance))
+            writers = make_particle_writers(case.output.format, self.out_dir)
+            probe_csv = ProbeCsvWriter(self.out_dir / "probes.csv", self.probe_names)
+            diag_csv = ProbeCsvWriter(self.out_dir / "diagnostics.csv", self.diag_names)
+
+        status, reason, guard = "ok", None, None
+        next_output = 0.0
+        try:
+            self._sample(probe_csv)
+            if writers:
+                self.write_frame(writers)
+            next_output = case.output.interval
+            while self.t < case.time.end - 1e-12:
+                dt = min(self.dt, case.time.end - self.t)
+                report = self.stepper.advance(dt)
+                self.t += dt
+                self.n_steps += 1
+                self._record_diag(diag_csv, dt, report)
+                if self.n_steps % case.output.probe_every == 0:
+                    self._sample(probe_csv)
+                if writers and self.t >= next_output - 1e-12:
+                    self.write_frame(writers)
+                    while next_output <= self.t + 1e-12:
+                        next_output += case.output.interval
+                self.stepper.maybe_resort()
+                self.dt = self._next_dt(dt, report.v_max)
+                if self.dt < 1e-6 * self.dt_max:
+                    raise SimulationFailed("dt_collapse", f"the time step collapsed to {self.dt:.3e} s "
+                                           f"(dt_max {self.dt_max:.3e} s) at t = {self.t:.4f} s: the flow "
+                                           f"velocity {report.v_max:.3g} m/s is unphysical")
+                self.progress.update(t=self.t, dt=dt, step=self.n_steps, iters=report.ppe_iterations)
+        except SimulationFailed as err:
+            status, reason, guard = "failed", f"{err.guard}: {err} (at t = {self.t:.5f} s, step {self.n_steps + 1})", err.guard
+        except KeyboardInterrupt:
+            status, reason, guard = "failed", f"interrupted by the user at t = {self.t:.5f} s", "interrupted"
+        finally:
+            self.progress.close()
+            if status == "failed" and writers:
+                self.write_frame(writers)  # the last good state (the failed step was never committed)
+            for w in writers:
+                w.close()
+            for f in (probe_csv, diag_csv):
+                if f is not None:
+                    f.close()
+
+        timing = dict(self.stepper.timer.seconds)
+        timing.update(build=self.build_s, output=self.output_s, probes=self.probe_s)
+        wall = time.perf_counter() - wall0 + self.build_s
+        timing["total"] = wall
+        diag_max = {f"{k}_max": (float(np.max(v)) if v else 0.0) for k, v in self.diag.items()
+                    if k in ("E_den", "E_div")}
+        iters = np.asarray(self.diag["ppe_iterations"]) if self.diag["ppe_iterations"] else np.zeros(1)
+        dts = np.asarray(self.diag["dt"]) if self.diag["dt"] else np.zeros(1)
+        P = self.particles
+        summary = build_summary(
+            status=status, reason=reason, n_fluid=P.n_fluid, n_boundary=P.n_boundary, n_steps=self.n_steps,
+            t_end=self.t, wall_time_s=wall, probes={k: np.asarray(v) for k, v in self.series.items()},
+            diagnostics=diag_max, wall_crossings=self.stepper.wall_crossings, timing=timing,
+            extra={"case": case.name, "ispher_version": __version__, "guard": guard,
+                   "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
+                   "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
+                   "dt_min": float(dts.min()), "dt_max": float(dts.max()),
+                   "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0})
+        if self.out_dir is not None:
+            write_summary(self.out_dir / "summary.json", summary)
+        return RunResult(status, reason, summary, self.out_dir)
+
+    def _next_dt(self, dt, v_max):
+        """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits."""
+        limit = min(self.cfl * self.case.particles.spacing / v_max if v_max > 0 else math.inf, self.dt_viscous)
+        nxt = 0.9 * dt if dt > limit else 1.1 * dt
+        return min(nxt, self.dt_max)
+
+    def _sample(self, probe_csv):
+        t0 = time.perf_counter()
+        values = self.probe_values()
+        self.series["t"].append(self.t)
+        for n, v in zip(self.probe_names, values):
+            self.series[n].append(v)
+        if probe_csv is not None:
+            probe_csv.write_row(self.t, values)
+        self.probe_s += time.perf_counter() - t0
+
+    def _record_diag(self, diag_csv, dt, r):
+        row = [dt, r.E_den, r.E_div, r.ppe_iterations, r.ppe_residual, r.n_free_surface, r.v_max,
+               self.stepper.wall_crossings]
+        for k, v in zip(self.diag_names, row):
+            self.diag[k].append(v)
+        if diag_csv is not None:
+            diag_csv.write_row(self.t, row)

@@ -1,0 +1,64 @@
+"""The command line and the output contract of DESIGN.md (probes.csv, summary.json, particles.xdmf)."""
+import json
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import yaml
+
+from conftest import CASES, tank_case
+
+
+def ispher(*args, cwd=None):
+    return subprocess.run([sys.executable, "-m", "ispher", *args], capture_output=True, text=True, cwd=cwd,
+                          timeout=600)
+
+
+def test_check_accepts_every_shipped_case():
+    for path in sorted(CASES.glob("*.yaml")):
+        r = ispher("check", str(path))
+        assert r.returncode == 0, (path, r.stderr)
+        assert "ok" in r.stdout
+
+
+def test_bad_input_exits_2_naming_file_key_value_and_range(tmp_path):
+    f = tmp_path / "bad.yaml"
+    data = tank_case()
+    data["ppe"]["alpha"] = 1.7
+    data["time"]["cfll"] = 0.1
+    f.write_text(yaml.safe_dump(data))
+    r = ispher("run", str(f), "--out", str(tmp_path / "out"))
+    assert r.returncode == 2
+    assert "bad.yaml" in r.stderr and "ppe.alpha = 1.7" in r.stderr and "<= 1" in r.stderr
+    assert "time.cfll" in r.stderr and "did you mean 'cfl'" in r.stderr
+    assert not (tmp_path / "out").exists()  # nothing ran
+
+
+def test_run_writes_the_output_contract(tmp_path):
+    f = tmp_path / "tank.yaml"
+    data = tank_case(d0=0.04, end=0.03)
+    data["output"] = {"interval": 0.01, "format": "both"}
+    f.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    r = ispher("run", str(f), "--out", str(out), "--set", "ppe.alpha=0.3", "--set", "time.cfl=0.2", "--quiet")
+    assert r.returncode == 0, r.stderr
+    s = json.loads((out / "summary.json").read_text())
+    for key in ("status", "n_fluid", "n_boundary", "n_steps", "t_end", "wall_time_s", "probes", "E_den_max",
+                "E_div_max", "wall_crossings", "timing"):
+        assert key in s
+    assert s["status"] == "ok" and s["alpha"] == 0.3 and s["n_steps"] > 0
+    assert abs(s["t_end"] - 0.03) < 1e-12
+    for phase in ("neighbours", "operators", "ppe_assembly", "amg_setup", "cg_solve", "output"):
+        assert phase in s["timing"]
+    assert set(s["probes"]["bottom"]) == {"max", "t_at_max", "min"}
+    header = (out / "probes.csv").read_text().splitlines()[0]
+    assert header == "t,bottom"
+    rows = np.loadtxt(out / "probes.csv", delimiter=",", skiprows=1)
+    assert rows.shape[0] == s["n_steps"] + 1
+    resolved = yaml.safe_load((out / "case.yaml").read_text())
+    assert resolved["ppe"]["alpha"] == 0.3 and resolved["provenance"]["ispher_version"]
+    grids = ET.parse(out / "particles.xdmf").getroot().iter("Grid")
+    names = {a.get("Name") for g in grids for a in g.iter("Attribute")}
+    assert {"pressure", "velocity", "density", "kind", "free_surface"} <= names
+    assert (out / "particles.pvd").exists()

@@ -1,0 +1,68 @@
+"""Walls, dummy layers and fluid lattices."""
+import numpy as np
+
+from ispher.engine import operators as ops
+from ispher.engine.kernel import kernel_norm
+from ispher.engine.neighbours import build_neighbour_list
+from ispher.geometry.build import build
+from ispher.geometry.walls import build_walls, signed_side
+from ispher.particles import DUMMY, FLUID, WALL
+
+
+def test_wall_particles_half_a_spacing_behind_the_line_and_dummies_fill_support():
+    d = 0.01
+    lines = [("tank", np.array([[0, 0.3], [0, 0], [0.5, 0], [0.5, 0.3]]))]
+    w = build_walls(lines, spacing=d, n_layers=3)
+    side_w = signed_side(w.x_wall, lines)
+    assert np.allclose(side_w, -0.5 * d, atol=1e-12)
+    side_d = signed_side(w.x_dummy, lines)
+    straight = (w.x_dummy[:, 1] > 0) & (w.x_dummy[:, 0] > 0) | (w.x_dummy[:, 1] > 0) & (w.x_dummy[:, 0] < 0.5)
+    assert (side_d < -0.5 * d).all()  # corner dummies: Euclidean distance to the vertex
+    assert np.allclose(np.sort(np.unique(np.round(side_d[straight] / d, 9))), [-3.5, -2.5, -1.5])
+    # no two particles closer than half a spacing; corner squares are filled
+    from scipy.spatial import cKDTree
+    allp = np.concatenate([w.x_wall, w.x_dummy])
+    assert not cKDTree(allp).query_pairs(0.5 * d)
+    corner = (allp[:, 0] < 0) & (allp[:, 1] < 0)
+    assert corner.sum() == 16  # 4 x 4 block below-left of the corner
+    # normals point into the fluid
+    assert np.allclose(np.linalg.norm(w.normal, axis=1), 1.0)
+    left = w.x_wall[:, 0] < 0
+    assert np.allclose(w.normal[left], [1, 0])
+
+
+def test_sloped_wall_dummies_stay_behind_the_line():
+    d = 0.02
+    lines = [("beach", np.array([[0, 0.5], [0, 0], [2, 0], [4, 0.2], [4, 0.6]]))]
+    w = build_walls(lines, spacing=d, n_layers=3)
+    assert (signed_side(w.x_dummy, lines) < -0.25 * d).all()
+    side_w = signed_side(w.x_wall, lines)
+    # half a (segment-adjusted, L/round(L/D_w)) spacing behind the line, a little less next to a concave vertex
+    assert (side_w >= -0.51 * d).all() and (side_w < -0.25 * d).all()
+
+
+def test_scene_at_rest_has_reference_density_in_water_and_on_submerged_walls(make_tank):
+    case = make_tank(d0=0.02)
+    P, scene = build(case)
+    assert (P.kind[:P.n_fluid] == FLUID).all() and (P.kind[P.n_fluid:P.n_centre] == WALL).all()
+    assert (P.kind[P.n_centre:] == DUMMY).all()
+    h = scene.h
+    off, idx = build_neighbour_list(P.x, P.n_centre, 2 * h)
+    rho = ops.summation_density(P.x, P.mass, P.n_centre, off, idx, h, kernel_norm(h))
+    depth = 0.4
+    deep = P.x[:P.n_centre, 1] < depth - 3 * h  # full support below the surface
+    assert np.allclose(rho[deep], 1000.0, rtol=1e-9)
+    # every dummy copies the pressure of its nearest wall particle
+    from scipy.spatial import cKDTree
+    wall_of = P.wall_of[P.n_wall:]
+    dist = np.linalg.norm(P.x[P.n_centre:] - P.x[wall_of], axis=1)
+    nearest, _ = cKDTree(P.x[P.n_fluid:P.n_centre]).query(P.x[P.n_centre:])
+    assert np.allclose(dist, nearest)
+
+
+def test_probe_interpolates_between_the_two_nearest_wall_particles(make_tank):
+    P, scene = build(make_tank(d0=0.02))
+    pr = scene.probes[0]
+    assert np.isclose(pr.weight.sum(), 1.0) and len(pr.wall_index) == 2
+    assert (P.kind[pr.wall_index] == WALL).all()
+    assert np.linalg.norm(P.x[pr.wall_index] - np.array([0.2, 0.0]), axis=1).max() < 0.02

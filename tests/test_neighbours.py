@@ -1,0 +1,34 @@
+"""Cell-linked list equals a brute-force search."""
+import numpy as np
+
+from ispher.engine.neighbours import build_neighbour_list, cell_order
+
+
+def brute(x, n_centre, cutoff):
+    d = np.linalg.norm(x[:n_centre, None, :] - x[None, :, :], axis=2)
+    out = []
+    for a in range(n_centre):
+        nb = np.flatnonzero(d[a] < cutoff)
+        out.append(set(nb[nb != a].tolist()))
+    return out
+
+
+def test_neighbour_list_equals_brute_force():
+    rng = np.random.default_rng(1)
+    x = rng.uniform([-0.3, 0.0], [0.7, 0.4], size=(1500, 2))
+    n_centre = 1100
+    cutoff = 0.037
+    offsets, indices = build_neighbour_list(x, n_centre, cutoff)
+    ref = brute(x, n_centre, cutoff)
+    assert offsets.shape == (n_centre + 1,)
+    for a in range(n_centre):
+        got = indices[offsets[a]:offsets[a + 1]].tolist()
+        assert len(got) == len(set(got)), "duplicate neighbour"
+        assert set(got) == ref[a]
+
+
+def test_cell_order_is_a_permutation():
+    rng = np.random.default_rng(2)
+    x = rng.uniform(0, 1, size=(500, 2))
+    order = cell_order(x, 0.1)
+    assert sorted(order.tolist()) == list(range(500))

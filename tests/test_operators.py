@@ -1,0 +1,78 @@
+"""SPH operators reproduce linear and quadratic fields in the interior of a lattice.
+
+Tolerances: the cubic spline at h = 1.3 D0 on a square lattice; interior particles
+(support untruncated). Divergence and gradient of linear fields are exact up to
+the lattice's discrete kernel moment (sum_b V_b r_ab (x) grad W_ab = -1.0106 I at
+h = 1.3 D0, so 1.5 % is allowed); the Shao-Lo Laplacian of a quadratic field
+within 2 %.
+"""
+import numpy as np
+import pytest
+
+from ispher.engine import operators as ops
+from ispher.engine.kernel import kernel_norm
+from ispher.engine.neighbours import build_neighbour_list
+from ispher.geometry.lattice import block_lattice, lattice_kernel_sum
+from ispher.ppe.assembly import assemble_ppe_matrix
+
+D0 = 0.01
+H = 1.3 * D0
+RHO0 = 1000.0
+
+
+@pytest.fixture(scope="module")
+def lattice():
+    x = block_lattice((0.0, 0.0), (0.3, 0.3), D0)
+    norm = kernel_norm(H)
+    mass = np.full(len(x), RHO0 / lattice_kernel_sum(D0, H, norm))
+    offsets, indices = build_neighbour_list(x, len(x), 2 * H)
+    interior = np.all((x > 3 * H) & (x < 0.3 - 3 * H), axis=1)
+    return x, mass, norm, offsets, indices, interior
+
+
+def test_summation_density_is_rho0_at_rest(lattice):
+    x, mass, norm, off, idx, inner = lattice
+    rho = ops.summation_density(x, mass, len(x), off, idx, H, norm)
+    assert np.allclose(rho[inner], RHO0, rtol=1e-12)
+
+
+def test_divergence_of_linear_field(lattice):
+    x, mass, norm, off, idx, inner = lattice
+    u = np.column_stack([0.3 * x[:, 0] - 0.7 * x[:, 1] + 1.0, 0.2 * x[:, 0] + 0.5 * x[:, 1]])
+    rho = ops.summation_density(x, mass, len(x), off, idx, H, norm)
+    div_u, div_r = ops.velocity_and_position_divergence(x, u, rho, mass, mass / RHO0, len(x), off, idx, H, norm)
+    assert np.allclose(div_u[inner], 0.8, rtol=1.5e-2)
+    assert np.allclose(div_r[inner], 2.0, rtol=1.5e-2)  # Lee et al. (2008): 2 in the 2D interior
+
+
+def test_symmetric_gradient_of_linear_field(lattice):
+    x, mass, norm, off, idx, inner = lattice
+    p = 2000.0 + 1500.0 * x[:, 0] - 9810.0 * x[:, 1]
+    g = ops.symmetric_pressure_gradient(x, p, mass, RHO0, len(x), off, idx, H, norm)
+    assert np.allclose(g[inner] * RHO0, [1500.0, -9810.0], rtol=1.5e-2, atol=1.5e-2 * 9810)
+
+
+def test_shao_lo_laplacian_of_quadratic_field(lattice):
+    x, mass, norm, off, idx, inner = lattice
+    n = len(x)
+    vol = mass / RHO0
+    row_of = np.arange(n)
+    indptr, cols, vals, _ = assemble_ppe_matrix(x=x, volume=vol, n_centre=n, offsets=off, indices=idx,
+                                               row_of=row_of, h=H, norm=norm, eta2=(0.1 * H) ** 2, rho0=RHO0)
+    import scipy.sparse as sp
+    M = sp.csr_matrix((vals, cols, indptr), shape=(n, n))
+    p = 3.0 * x[:, 0] ** 2 + 2.0 * x[:, 1] ** 2 + x[:, 0] * x[:, 1]
+    lap = -(M @ p) / vol * RHO0  # M p = -V lap(p)/rho0
+    assert np.allclose(lap[inner], 10.0, rtol=2e-2)
+
+
+def test_laminar_viscosity_vanishes_for_uniform_flow_and_damps_shear(lattice):
+    x, mass, norm, off, idx, inner = lattice
+    rho = np.full(len(x), RHO0)
+    u = np.tile([0.3, -0.1], (len(x), 1))
+    acc = ops.laminar_viscosity(x, u, rho, mass, len(x), len(x), off, idx, H, norm, 1e-6, (0.1 * H) ** 2, True)
+    assert np.abs(acc[inner]).max() < 1e-12
+    # u_x = y^2 -> nu lap u = 2 nu
+    u = np.column_stack([x[:, 1] ** 2, np.zeros(len(x))])
+    acc = ops.laminar_viscosity(x, u, rho, mass, len(x), len(x), off, idx, H, norm, 1e-3, (0.1 * H) ** 2, True)
+    assert np.allclose(acc[inner, 0], 2e-3, rtol=3e-2)
