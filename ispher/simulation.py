@@ -25,6 +25,8 @@ import numpy as np
 
 from . import __version__
 
+CHECKPOINT_NAME = "checkpoint.npz"
+
 
 @dataclass
 class RunResult:
@@ -49,9 +51,10 @@ class Progress:
 
     def __init__(self, t_end: float, *, enabled: bool, stream=sys.stderr):
         self.t_end = t_end
-        self.enabled = enabled
         self.stream = stream
         self.tty = enabled and stream.isatty()
+        # on a terminal: one line rewritten in place; in a log file: a line per 10 %; in CI: nothing
+        self.enabled = enabled and (self.tty or not os.environ.get("CI"))
         self._last = 0.0
         self._next_fraction = 0.1
         self._t0 = time.perf_counter()
@@ -89,7 +92,7 @@ class Simulation:
     """Build the scene of a case and run it to ``time.end``, writing into ``out_dir`` (None: no files)."""
 
     def __init__(self, case, *, out_dir: str | os.PathLike | None = None, progress: bool = True,
-                 command: str | None = None):
+                 command: str | None = None, checkpoint_every: float | None = None, resume: bool = False):
         from .geometry.build import build
         from .step import ISPHStep
 
@@ -117,6 +120,47 @@ class Simulation:
         self.diag = {k: [] for k in self.diag_names}
         self.output_s = 0.0
         self.probe_s = 0.0
+        self.next_output = 0.0
+        self.checkpoint_every = checkpoint_every
+        self.next_checkpoint = checkpoint_every if checkpoint_every else math.inf
+        self.resumed_from = None
+        self._stop_requested = False
+        if resume:
+            self._restore(self.out_dir / CHECKPOINT_NAME)
+
+    # -- checkpoints -----------------------------------------------------------
+    def save_checkpoint(self):
+        from .checkpoint import save_checkpoint
+
+        save_checkpoint(self.out_dir / CHECKPOINT_NAME, particles=self.particles,
+                        clock={"t": self.t, "dt": self.dt, "n_steps": self.n_steps, "next_output": self.next_output},
+                        stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0},
+                        series=self.series, diag=self.diag)
+
+    def _restore(self, path):
+        from .checkpoint import load_checkpoint
+
+        if not path.exists():
+            raise FileNotFoundError(f"{path}: no checkpoint to resume from (run with --checkpoint-every)")
+        ck = load_checkpoint(path)
+        P = self.particles
+        if int(ck["particles"]["n_fluid"]) != P.n_fluid or int(ck["particles"]["n_wall"]) != P.n_wall:
+            raise ValueError(f"{path}: the checkpoint has {int(ck['particles']['n_fluid'])} fluid particles, "
+                             f"the case builds {P.n_fluid}: it belongs to another case")
+        from .checkpoint import PARTICLE_FIELDS
+
+        for k in PARTICLE_FIELDS:
+            getattr(P, k)[...] = ck["particles"][k]
+        c = ck["clock"]
+        self.t, self.dt, self.n_steps = float(c["t"]), float(c["dt"]), int(c["n_steps"])
+        self.next_output = float(c["next_output"])
+        self.stepper.crossed[...] = ck["stepper"]["crossed"]
+        self.stepper.volume0[...] = ck["stepper"]["volume0"]
+        self.series = {k: list(ck["series"][k]) for k in self.series}
+        self.diag = {k: list(ck["diag"][k]) for k in self.diag}
+        if self.checkpoint_every:
+            self.next_checkpoint = (math.floor(self.t / self.checkpoint_every + 1e-9) + 1) * self.checkpoint_every
+        self.resumed_from = self.t
 
     # -- sampling ------------------------------------------------------------
     def probe_values(self):
@@ -135,7 +179,8 @@ class Simulation:
         self.output_s += time.perf_counter() - t0
 
     # -- the run -------------------------------------------------------------
-    def run(self) -> RunResult:
+    def run(self, *, on_step=()) -> RunResult:
+        """Run to ``time.end``. ``on_step`` callables get ``(simulation, report)`` after every committed step."""
         from .io import ProbeCsvWriter, build_summary, make_particle_writers, write_summary, write_text_atomic
         from .step import SimulationFailed
 
@@ -149,30 +194,40 @@ class Simulation:
             provenance = {"ispher_version": __version__, "git": git_revision(),
                           "date": _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds"),
                           "command": self.command}
-            write_text_atomic(self.out_dir / "case.yaml", dump_case(case, extra=provenance))
-            writers = make_particle_writers(case.output.format, self.out_dir)
-            probe_csv = ProbeCsvWriter(self.out_dir / "probes.csv", self.probe_names)
-            diag_csv = ProbeCsvWriter(self.out_dir / "diagnostics.csv", self.diag_names)
+            if self.resumed_from is None:
+                write_text_atomic(self.out_dir / "case.yaml", dump_case(case, extra=provenance))
+            # on resume: keep what was written up to the checkpoint, drop what came after it
+            keep = None if self.resumed_from is None else self.resumed_from * (1 + 1e-12) + 1e-15
+            writers = make_particle_writers(case.output.format, self.out_dir, append_from=keep)
+            probe_csv = ProbeCsvWriter(self.out_dir / "probes.csv", self.probe_names, resume_from=self.resumed_from)
+            diag_csv = ProbeCsvWriter(self.out_dir / "diagnostics.csv", self.diag_names,
+                                      resume_from=self.resumed_from)
 
         status, reason, guard = "ok", None, None
-        next_output = 0.0
+        previous_handler = self._install_interrupt_handler()
         try:
-            self._sample(probe_csv)
-            if writers:
-                self.write_frame(writers)
-            next_output = case.output.interval
+            if self.resumed_from is None:
+                self._sample(probe_csv)
+                if writers:
+                    self.write_frame(writers)
+                self.next_output = case.output.interval
             while self.t < case.time.end - 1e-12:
+                if self._stop_requested:
+                    raise KeyboardInterrupt
                 dt = min(self.dt, case.time.end - self.t)
                 report = self.stepper.advance(dt)
                 self.t += dt
                 self.n_steps += 1
                 self._record_diag(diag_csv, dt, report)
+                for callback in on_step:
+                    callback(self, report)
                 if self.n_steps % case.output.probe_every == 0:
                     self._sample(probe_csv)
-                if writers and self.t >= next_output - 1e-12:
+                if writers and self.t >= self.next_output - 1e-12:
                     self.write_frame(writers)
-                    while next_output <= self.t + 1e-12:
-                        next_output += case.output.interval
+                if self.t >= self.next_output - 1e-12:
+                    while self.next_output <= self.t + 1e-12:
+                        self.next_output += case.output.interval
                 self.stepper.maybe_resort()
                 self.dt = self._next_dt(dt, report.v_max)
                 if self.dt < 1e-6 * self.dt_max:
@@ -180,13 +235,21 @@ class Simulation:
                                            f"(dt_max {self.dt_max:.3e} s) at t = {self.t:.4f} s: the flow "
                                            f"velocity {report.v_max:.3g} m/s is unphysical")
                 self.progress.update(t=self.t, dt=dt, step=self.n_steps, iters=report.ppe_iterations)
+                if self.out_dir is not None and self.t >= self.next_checkpoint - 1e-12:
+                    self.save_checkpoint()
+                    while self.next_checkpoint <= self.t + 1e-12:
+                        self.next_checkpoint += self.checkpoint_every
         except SimulationFailed as err:
             status, reason, guard = "failed", f"{err.guard}: {err} (at t = {self.t:.5f} s, step {self.n_steps + 1})", err.guard
         except KeyboardInterrupt:
             status, reason, guard = "failed", f"interrupted by the user at t = {self.t:.5f} s", "interrupted"
+            if self.out_dir is not None:
+                self.save_checkpoint()  # the state between two steps: resume with --resume
+                reason += "; checkpoint written, continue with --resume"
         finally:
+            self._restore_interrupt_handler(previous_handler)
             self.progress.close()
-            if status == "failed" and writers:
+            if status == "failed" and guard != "interrupted" and writers:
                 self.write_frame(writers)  # the last good state (the failed step was never committed)
             for w in writers:
                 w.close()
@@ -208,6 +271,7 @@ class Simulation:
             t_end=self.t, wall_time_s=wall, probes={k: np.asarray(v) for k, v in self.series.items()},
             diagnostics=diag_max, wall_crossings=self.stepper.wall_crossings, timing=timing,
             extra={"case": case.name, "ispher_version": __version__, "guard": guard,
+                   "resumed_from": self.resumed_from,
                    "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),
@@ -215,6 +279,28 @@ class Simulation:
         if self.out_dir is not None:
             write_summary(self.out_dir / "summary.json", summary)
         return RunResult(status, reason, summary, self.out_dir)
+
+    def _install_interrupt_handler(self):
+        """Ctrl-C asks the run to stop after the current step (a second Ctrl-C stops at once)."""
+        import signal
+        import threading
+
+        if threading.current_thread() is not threading.main_thread():
+            return None
+
+        def handler(signum, frame):
+            if self._stop_requested:
+                raise KeyboardInterrupt
+            self._stop_requested = True
+
+        return signal.signal(signal.SIGINT, handler)
+
+    @staticmethod
+    def _restore_interrupt_handler(previous):
+        import signal
+
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
 
     def _next_dt(self, dt, v_max):
         """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits."""

@@ -1,0 +1,78 @@
+"""Checkpoint and resume: a resumed run's probes equal an uninterrupted run's (to round-off);
+Ctrl-C writes a checkpoint and exits 130."""
+import json
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import yaml
+
+from conftest import tank_case
+from ispher.case import case_from_dict
+from ispher.io import read_probes_csv
+from ispher.simulation import Simulation
+
+
+def _case(end):
+    data = tank_case(d0=0.04, end=end)
+    data["output"] = {"interval": 0.01, "format": "xdmf"}
+    return case_from_dict(data, source="<test>")
+
+
+def test_resumed_run_equals_uninterrupted_run(tmp_path):
+    full = Simulation(_case(0.08), out_dir=tmp_path / "full", progress=False)
+    assert full.run().status == "ok"
+
+    def stop_midway(sim, _):
+        if sim.t >= 0.035:
+            sim._stop_requested = True
+
+    part = Simulation(_case(0.08), out_dir=tmp_path / "part", progress=False, checkpoint_every=0.02)
+    res = part.run(on_step=[stop_midway])
+    assert res.status == "failed" and res.summary["guard"] == "interrupted"
+    assert (tmp_path / "part" / "checkpoint.npz").exists()
+    t_stop = part.t
+    resumed = Simulation(_case(0.08), out_dir=tmp_path / "part", progress=False, resume=True)
+    assert resumed.t == t_stop
+    assert resumed.run().status == "ok"
+
+    a = read_probes_csv(tmp_path / "full" / "probes.csv")
+    b = read_probes_csv(tmp_path / "part" / "probes.csv")
+    assert np.array_equal(a["t"], b["t"])  # no row lost or repeated
+    np.testing.assert_allclose(b["bottom"], a["bottom"], rtol=1e-6, atol=1e-6 * np.abs(a["bottom"]).max())
+    sa = json.loads((tmp_path / "full" / "summary.json").read_text())
+    sb = json.loads((tmp_path / "part" / "summary.json").read_text())
+    assert sa["n_steps"] == sb["n_steps"]
+    import xml.etree.ElementTree as ET
+    times = [float(t.get("Value")) for t in ET.parse(tmp_path / "part" / "particles.xdmf").getroot().iter("Time")]
+    assert len(times) == len(set(times)) and times == sorted(times)
+    assert len(times) == len([float(t.get("Value")) for t in
+                              ET.parse(tmp_path / "full" / "particles.xdmf").getroot().iter("Time")])
+
+
+def test_ctrl_c_writes_a_checkpoint_and_resume_finishes(tmp_path):
+    f = tmp_path / "tank.yaml"
+    data = tank_case(d0=0.03, end=5.0)
+    f.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    proc = subprocess.Popen([sys.executable, "-m", "ispher", "run", str(f), "--out", str(out), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    diag = out / "diagnostics.csv"
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        if diag.exists() and len(diag.read_text().splitlines()) > 20:
+            break
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "checkpoint" in err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["status"] == "failed" and s["guard"] == "interrupted"
+    r = subprocess.run([sys.executable, "-m", "ispher", "run", "--resume", str(out), "--quiet",
+                        "--set", "time.end=" + str(round(s["t_end"] + 0.02, 6))],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    assert json.loads((out / "summary.json").read_text())["status"] == "ok"

@@ -1,0 +1,56 @@
+"""Hydrostatic tank (issue 2 acceptance): after 1 s at rest, pressure within 2 % of rho g (H - y)
+at mid-depth and at the bottom, maximum speed under 1 % of sqrt(g H), no particle through a wall,
+for alpha = 0, 0.05 and 1 (the two pure schemes and the thesis's mixed one).
+
+The pressure is averaged over the band of particles around each height and over the last
+0.2 s (PHYSICS.md: the start-up transient settles within 50-250 steps; judge a window).
+"""
+import numpy as np
+import pytest
+
+from ispher.simulation import Simulation
+
+G, RHO0, DEPTH = 9.81, 1000.0, 0.4
+
+
+@pytest.fixture(scope="module", params=[0.0, 0.05, 1.0], ids=lambda a: f"alpha={a}")
+def at_rest(request):
+    from ispher.case import case_from_dict
+    from conftest import tank_case
+
+    case = case_from_dict(tank_case(d0=0.02, alpha=request.param, end=1.0), source="<hydrostatic>")
+    samples = []
+
+    def sample(sim, _report):
+        if sim.t < 0.8:
+            return
+        P = sim.particles
+        y = P.x[:P.n_fluid, 1]
+        p = P.p[:P.n_fluid]
+        mid = np.abs(y - DEPTH / 2) < 0.03
+        bottom = y < 0.035
+        samples.append((p[mid].mean() / (RHO0 * G * (DEPTH - y[mid])).mean(),
+                        p[bottom].mean() / (RHO0 * G * (DEPTH - y[bottom])).mean()))
+
+    sim = Simulation(case, progress=False)
+    result = sim.run(on_step=[sample])
+    assert result.status == "ok", result.reason
+    P = sim.particles
+    speed = np.linalg.norm(P.u[:P.n_fluid], axis=1).max()
+    return np.asarray(samples), speed, sim.stepper.wall_crossings
+
+
+def test_hydrostatic_pressure_within_2_percent(at_rest):
+    ratios, _, _ = at_rest
+    mid, bottom = ratios.mean(axis=0)
+    assert abs(mid - 1.0) < 0.02, mid
+    assert abs(bottom - 1.0) < 0.02, bottom
+
+
+def test_particles_stay_at_rest(at_rest):
+    _, speed, _ = at_rest
+    assert speed < 0.01 * np.sqrt(G * DEPTH), speed
+
+
+def test_no_particle_through_a_wall(at_rest):
+    assert at_rest[2] == 0
