@@ -8,13 +8,45 @@ run (:mod:`ispher.simulation`) owns time, Δt, output, probes and guards.
 2. at ``r*``: summation density ``rho*``, ``div u*``, position divergence, free-surface flags;
 3. PPE with the mixed source (thesis eq. 4.1 / 5.1)
    ``div(grad P / rho0) = alpha (rho0 - rho*)/(rho0 dt^2) + (1 - alpha) div(u*)/dt``;
-4. correct ``u = u* - (grad P / rho) dt``; 5. move ``r = r + (u_old + u) dt / 2``.
+4. correct ``u = u* - (grad P / rho0) dt``; 5. move ``r = r + (u_old + u) dt / 2``
+   (then, optionally, shift the particles).
 
-The density term sees only genuine compression by default
-(``ppe.density_source: compression``): a particle whose kernel support is cut by
-the free surface or a wall top has ``rho* < rho0`` without being stretched, and
-``delta / dt^2`` of such deficits dominates the source (PHYSICS.md, pitfalls), so
-only ``rho* > rho0`` enters ``min(rho0 - rho*, 0)``. ``full`` uses the thesis's form as written.
+Where this engine departs from the thesis as written, and why (each is a class
+option of :class:`ISPHStep`; the defaults are what holds a tank at rest for
+alpha = 0, 0.05 and 1 and keeps a dam break ordered):
+
+* Pressure gradient (``GRADIENT``). The symmetric form (2.26) contains
+  ``2 P_a sum_b V_b grad W_ab``, zero on a perfect lattice; its stiffness under a
+  background pressure is the lattice sum of the kernel Hessian, which for the cubic
+  spline at h = 1.3 D0 is negative on 20 % of the Brillouin zone (most at
+  k D0 ~ (0.8 pi, 0.8 pi), diagonal shear): a square lattice at rest under P is
+  unstable, growth ``sqrt(2 P / rho0 * 0.026) / D0`` (16 /s at P = 2 kPa, D0 = 0.02 m,
+  measured 14 /s in a closed box without gravity). The PPE cannot see these modes
+  (no divergence, no density change to first order). The default is the
+  kernel-gradient-corrected difference form (Bonet & Lok 1999), exact for linear
+  fields on any arrangement and zero for a uniform pressure.
+* Free surface (``FREE_SURFACE``). With P = 0 on the surface particles themselves the
+  surface sits D0/2 too low, the Shao-Lo Laplacian of the truncated rows below it is
+  inconsistent (the row under the surface gets 404-432 Pa instead of 294 and the next
+  one less: odd-even rows, a kick upwards). The default "ghost" model fills the kernel
+  support missing beyond the surface with ghosts whose pressure extrapolates linearly
+  to P = 0 on the surface line, D0/2 outside the surface particles (distance from
+  ``rho*/rho0`` through the flat-surface kernel integral, normal from ``grad S``), in
+  the PPE (a diagonal term) and in the gradient (ghost moments): a hydrostatic field is
+  then an exact solution near the surface. Surface particles with a negative pressure
+  (a surface cannot pull) are set to P = 0 and the PPE re-solved; boundary particles
+  above the surface ("dry", less than half of their fluid side filled and no fluid
+  particle within 1.2 D0) are air.
+* Dummy pressure (``DUMMY_PRESSURE``): ``P_w + rho0 g . (x_d - x_w)``, the Neumann
+  condition of a fixed wall under gravity, instead of ``P_w``.
+* Density source (``ppe.density_source: compression``): ``rho* < rho0`` is treated as
+  expansion only where the support is complete (no free-surface particle within 2h);
+  near the surface, where a deficit is mostly truncation, the divergence estimate of
+  the same quantity stands in (``DENSITY_EXPANSION``). ``full`` uses the thesis's form.
+* Shifting (``SHIFT``, ``SHIFT_VELOCITY``): not in the thesis. A velocity-scaled shift
+  (Skillen et al. 2013, vanishes at rest) keeps a fast flow ordered with the
+  non-conservative gradient; with alpha = 0 nothing restores particle positions and a
+  weak constant-rate shift does.
 """
 from __future__ import annotations
 
@@ -27,7 +59,7 @@ import scipy.sparse as sp
 from .engine import operators as ops
 from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
-from .ppe.assembly import assemble_ppe_matrix, pin_rows, unanchored_rows
+from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
 from .ppe.solver import PPESolver
 
 
@@ -63,30 +95,87 @@ class PhaseTimer:
         return t1
 
 
+def half_plane_tables(h, norm, eta2, rho0, n=1600):
+    """Kernel integrals for a particle at distance ``d`` inside a flat free surface (fluid on ``s < d``).
+
+    Columns over ``d`` in [0, 2h]: ``S = int_{s<d} W`` (the Shepard sum, ``rho*/rho0`` at rest)
+    and, over the missing half plane ``s > d``: ``a1 = int k s`` (first moment of the
+    Shao-Lo Laplacian weight ``k = -2 r W'/(r^2 + eta^2)/rho0``), ``b = int (W'/r) s^2`` and
+    ``bt = int (W'/r) t^2`` (normal and tangential gradient moments; ``b(0) = bt(0) = -1/2``).
+    Midpoint quadrature on an n x n grid over the support.
+    """
+    dy = 4.0 * h / n
+    c = -2.0 * h + (np.arange(n) + 0.5) * dy
+    X, Y = np.meshgrid(c, c, indexing="ij")
+    R = np.hypot(X, Y)
+    q = R / h
+    W = norm * np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
+    dW = norm / h * np.where(q < 1, -3 * q + 2.25 * q**2, np.where(q < 2, -0.75 * (2 - q) ** 2, 0.0))
+    Wr = dW / R
+    K = -2.0 * R * dW / (R * R + eta2) / rho0
+    area = dy * dy
+    half = c > 0
+    edges = np.concatenate([[0.0], c[half] + 0.5 * dy])
+
+    def beyond(row):  # sum over the cells with s > d, d at the cell edges of the upper half
+        tail = np.cumsum(row[::-1])[::-1]
+        return np.concatenate([tail[half], [0.0]])
+
+    return {"d": edges,
+            "S": 1.0 - beyond(W.sum(axis=0) * area),
+            "a1": beyond((K * Y).sum(axis=0) * area),
+            "b": beyond((Wr * Y * Y).sum(axis=0) * area),
+            "bt": beyond((Wr * X * X).sum(axis=0) * area)}
+
+
 class ISPHStep:
-    """The numerics of one step, configured once from the case."""
+    """The numerics of one step, configured once from the case.
+
+    Class attributes select the discretisation; the defaults hold a tank at rest for
+    alpha = 0, 0.05 and 1 (PHYSICS.md acceptance) and keep a dam break ordered. The
+    thesis as written is ``GRADIENT = "symmetric"``, ``FREE_SURFACE = "dirichlet"``,
+    ``DUMMY_PRESSURE = "wall"``, ``DENSITY_EXPANSION = "never"``, ``SHIFT = 0``,
+    ``SHIFT_VELOCITY = 0`` (its square lattice at rest is unstable: see the module docstring).
+    """
 
     #: Verlet skin of the neighbour list, in D0; one list serves r, r* and r_new.
     SKIN = 0.3
     #: re-sort fluid particles by cell every this many list rebuilds
     RESORT_EVERY = 20
-    POSITION_UPDATE = "average"
-    SHIFT = 0.0
-    AIR = False
-
-    def _lattice_laplacian_sum(self):
-        """``sum_b k_ab / V_a`` over a full fluid lattice at rest (the Laplacian row of a particle with full support)."""
-        from .engine.kernel import dwdr_cubic
-        d0, h = self.scene.spacing, self.h
-        v = d0 * d0
-        n = int(np.ceil(2 * h / d0)) + 1
-        s = 0.0
-        for i in range(-n, n + 1):
-            for j in range(-n, n + 1):
-                r = float(np.hypot(i, j) * d0)
-                if 0 < r < 2 * h:
-                    s += -2.0 * v * r * dwdr_cubic(r, h, self.norm) / (r * r + self.eta2) / self.rho0
-        return s
+    #: "renormalised" (kernel-gradient-corrected difference form) or "symmetric" (thesis eq. 2.26)
+    GRADIENT = "renormalised"
+    #: "ghost" (P = 0 on the surface line, ghosts fill the missing support) or "dirichlet"
+    #: (P = 0 on the flagged surface particles, thesis 3.6.2); "ghost" needs the renormalised gradient
+    FREE_SURFACE = "ghost"
+    #: "hydrostatic" (``P_w + rho0 g . (x_d - x_w)``) or "wall" (``P_w``, thesis 3.6.1)
+    DUMMY_PRESSURE = "hydrostatic"
+    #: with ``density_source: compression``: "full_support" (a deficit counts as expansion where
+    #: the kernel support is complete, the divergence estimate stands in near the surface) or
+    #: "never" (only ``rho* > rho0`` enters)
+    DENSITY_EXPANSION = "full_support"
+    #: PPE re-solves that fix surface particles with a negative pressure at P = 0 (ghost model)
+    SURFACE_CLAMP_PASSES = 2
+    #: constant-rate shifting, ``D = SHIFT hs^2`` per step (0 = off): with alpha = 0 nothing else
+    #: restores particle positions; it also steadies alpha > 0 at rest
+    SHIFT = 0.01
+    #: constant-rate shifting at the free surface: "surface_tangential" (surface particles along
+    #: the surface, all others fully) or "off" (no shift within 2h of the surface)
+    SHIFT_NEAR = "surface_tangential"
+    #: velocity-scaled shifting ``D = A hs |u| dt`` (Skillen et al. 2013), A; 0 = off
+    SHIFT_VELOCITY = 2.0
+    #: velocity-scaled shifting near the surface: "surface_tangential" or "near_tangential"
+    #: (every particle within 2h of the surface along it)
+    SHIFT_VELOCITY_NEAR = "near_tangential"
+    #: smoothing length of the shifting kernel, in D0 (square lattice stable for it)
+    SHIFT_H = 0.9
+    #: replace the gravity part of the divergence source by its discrete hydrostatic balance
+    WELL_BALANCED = True
+    #: ghost model: Dirichlet (P = 0) below this distance to the surface, in h
+    GHOST_DMIN = 0.05
+    #: ghost model: taper the ghosts off between these Shepard sums (the second row under a
+    #: flat surface has 0.990; near 1 the distance d(S) is ill-posed)
+    GHOST_S0 = 0.990
+    GHOST_S1 = 0.9995
 
     def __init__(self, case, particles, scene):
         self.case = case
@@ -110,8 +199,19 @@ class ISPHStep:
         self.solver = PPESolver(tol=case.ppe.tol, max_iter=case.ppe.max_iter,
                                 preconditioner=case.ppe.preconditioner)
         self.timer = PhaseTimer()
-        self.shift_coeff = self.SHIFT
-        self.air_sum = self._lattice_laplacian_sum() if self.AIR else 0.0
+        for name, value, allowed in (("GRADIENT", self.GRADIENT, ("renormalised", "symmetric")),
+                                     ("FREE_SURFACE", self.FREE_SURFACE, ("ghost", "dirichlet")),
+                                     ("DUMMY_PRESSURE", self.DUMMY_PRESSURE, ("hydrostatic", "wall")),
+                                     ("DENSITY_EXPANSION", self.DENSITY_EXPANSION, ("full_support", "never"))):
+            if value not in allowed:
+                raise ValueError(f"ISPHStep.{name} = {value!r}: expected one of {allowed}")
+        if self.FREE_SURFACE == "ghost" and self.GRADIENT != "renormalised":
+            raise ValueError("ISPHStep.FREE_SURFACE = 'ghost' needs GRADIENT = 'renormalised' "
+                             "(the ghost moments enter the corrected gradient)")
+        self.shift = float(self.SHIFT)
+        self.hs = self.SHIFT_H * scene.spacing
+        self.norm_s = kernel_norm(self.hs)
+        self.tab = half_plane_tables(self.h, self.norm, self.eta2, self.rho0)
         self.crossed = np.zeros(particles.n, bool)  # indexed by particle id
         self.volume0 = particles.mass / self.rho0
         self._x_ref = None
@@ -177,28 +277,60 @@ class ISPHStep:
             x_star, u_star, rho_star, P.mass, volume, nc, offsets, indices, h, norm)
         surface = rho_star < self.beta * rho0
         surface[:nf] |= div_r[:nf] < self.div_r_min
+        sf = self._surface_model(x_star, offsets, indices, surface)
+        skip = sf["skip"]
+        if skip.any():
+            div_u = ops.velocity_divergence_wet(x_star, u_star, rho_star, P.mass, skip, nc, offsets, indices, h, norm)
         t0 = self.timer.add("operators", t0)
 
-        # 3. PPE: assemble M p = -V source on the non-surface fluid and wall particles
-        unknown = np.flatnonzero(~surface)
-        row_of = np.full(nc, -1, np.int64)
-        row_of[unknown] = np.arange(unknown.size)
-        drho = rho0 - rho_star
+        # 3. PPE: M p = -V source on the fluid and wet wall particles that are not Dirichlet
+        s_div = div_u / dt
+        s_rho = (rho0 - rho_star) / (rho0 * dt * dt)
+        if self.WELL_BALANCED:
+            # gravity's share of each source term replaced by the discrete hydrostatic balance
+            bal_div, hyd = self._balance(x_star, rho_star, offsets, indices, sf)
+            s_div -= bal_div
+            if self.alpha > 0.0:
+                # rho* includes the free fall g dt^2 of this step
+                x_fall = x.copy()
+                x_fall[:nf] += u[:nf] * dt
+                rho_now = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
+                x_fall[:nf] += self.g * dt * dt
+                rho_fall = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
+                s_rho -= (rho_now - rho_fall) / (rho0 * dt * dt) - hyd
         if self.compression_only:
-            np.minimum(drho, 0.0, out=drho)
-        source = self.alpha * drho / (rho0 * dt * dt) + (1.0 - self.alpha) * div_u / dt
-        rhs = -self.volume0[:nc][unknown] * source[unknown]
-        indptr, cols, vals, anchor = assemble_ppe_matrix(
-            x=x_star, volume=self.volume0, n_centre=nc, offsets=offsets, indices=indices,
-            row_of=row_of, h=h, norm=norm, eta2=self.eta2, rho0=rho0, full_sum=self.air_sum)
-        pinned = unanchored_rows(indptr, cols, anchor)
-        if pinned.size:
-            pin_rows(indptr, cols, vals, rhs, pinned)
-        A = sp.csr_matrix((vals, cols, indptr.astype(np.int32)), shape=(unknown.size, unknown.size))
-        t0 = self.timer.add("ppe_assembly", t0)
-        res = self.solver(A, rhs, x0=P.p[unknown])
-        self.timer.seconds["amg_setup"] += res.setup_s
-        self.timer.seconds["cg_solve"] += res.solve_s
+            if self.DENSITY_EXPANSION == "full_support":
+                cut = (sf["near"] | skip[:nc]) & (s_rho > 0.0)
+                s_rho[cut] = s_div[cut]
+            else:
+                np.minimum(s_rho, 0.0, out=s_rho)
+        source = self.alpha * s_rho + (1.0 - self.alpha) * s_div
+        dirichlet = sf["dirichlet"].copy()
+        passes = self.SURFACE_CLAMP_PASSES if self.FREE_SURFACE == "ghost" else 0
+        for attempt in range(passes + 1):
+            unknown = np.flatnonzero(~dirichlet & ~skip[:nc])
+            row_of = np.full(nc, -1, np.int64)
+            row_of[unknown] = np.arange(unknown.size)
+            rhs = -self.volume0[:nc][unknown] * source[unknown]
+            indptr, cols, vals, anchor = assemble_ppe_matrix(
+                x=x_star, volume=self.volume0, n_centre=nc, offsets=offsets, indices=indices, row_of=row_of,
+                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip)
+            pinned = unanchored_rows(indptr, cols, anchor)
+            if pinned.size:
+                pin_rows(indptr, cols, vals, rhs, pinned)
+            A = sp.csr_matrix((vals, cols, indptr.astype(np.int32)), shape=(unknown.size, unknown.size))
+            t0 = self.timer.add("ppe_assembly", t0)
+            res = self.solver(A, rhs, x0=P.p[unknown])
+            self.timer.seconds["amg_setup"] += res.setup_s
+            self.timer.seconds["cg_solve"] += res.solve_s
+            t0 = time.perf_counter()
+            if attempt == passes:
+                break
+            # a free surface cannot pull: surface particles with P < 0 become Dirichlet, solve again
+            neg = unknown[(res.p < 0.0) & surface[unknown]]
+            if neg.size == 0:
+                break
+            dirichlet[neg] = True
         self.last_solve = res
         if not res.converged and self.stop_on_ppe_failure:
             raise SimulationFailed(
@@ -206,27 +338,22 @@ class ISPHStep:
                 f"the PPE solve did not converge: {res.iterations} iterations, relative residual "
                 f"{res.residual:.3e} > ppe.tol = {self.solver.tol:g} ({unknown.size} unknowns, dt = {dt:.3e} s). "
                 "Try a smaller time.cfl, a larger ppe.max_iter, or another ppe.preconditioner.")
-        t0 = time.perf_counter()
         p_new = np.zeros(n)
         p_new[unknown] = res.p
-        p_new[nc:] = p_new[P.wall_of[nc - nf:]]
+        self._dummy_pressure(p_new, x)
 
         # 4. correction at r*, 5. move
-        grad = ops.symmetric_pressure_gradient(x_star, p_new, P.mass, rho0, nf, offsets, indices, h, norm)
+        grad = self._gradient(x_star, p_new, offsets, indices, sf)
         u_new = u_star
         u_new[:nf] -= grad * dt
         x_new = x.copy()
-        if self.POSITION_UPDATE == "average":
-            x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
-        else:
-            x_new[:nf] += u_new[:nf] * dt
+        x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
         t0 = self.timer.add("operators", t0)
 
         offsets, indices = self._list_for(x_new)
-        if self.shift_coeff > 0.0:
+        if self.shift > 0.0 or self.SHIFT_VELOCITY > 0.0:
             t0 = time.perf_counter()
-            x_new[:nf] += ops.fickian_shift(x_new, self.volume0, surface, nf, offsets, indices, h, norm,
-                                            self.shift_coeff, self.scene.spacing, 0.1)
+            x_new[:nf] += self._shift(x_new, u_new, dt, offsets, indices, sf, surface[:nf])
             offsets, indices = self._list_for(x_new)
             self.timer.add("operators", t0)
 
@@ -254,6 +381,137 @@ class ISPHStep:
         v_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])))) if nf else 0.0
         return StepReport(res.iterations, res.residual, res.converged, int(unknown.size),
                           int(surface[:nf].sum()), E_den, E_div, v_max, new_cross)
+
+    # -- pieces of the step -----------------------------------------------
+    def _surface_model(self, x, offsets, indices, surface):
+        """Dirichlet rows, dry boundary particles, ghost terms and surface normals at ``x``.
+
+        Ghost model: a centre with Shepard sum ``S < 1`` near a flagged surface is taken to
+        sit at the distance ``d`` inside a flat surface with that ``S`` (table
+        :func:`half_plane_tables`), outward normal ``n = -grad S / |grad S|``. The support
+        beyond the surface is filled with ghosts ``P_g = P_a (1 - s_g / d)`` (P = 0 on the
+        surface line): in the PPE row that adds ``V_a a1(d) / d`` to the diagonal; in the
+        corrected gradient the ghost moments ``T_g = -(b n n^T + bt t t^T)`` and
+        ``r_g = b n / d`` (multiplied by ``P_a``). The ghosts are tapered off for
+        ``S`` between ``GHOST_S0`` and ``GHOST_S1`` (complete support) and replaced by
+        P = 0 below ``d = GHOST_DMIN h``.
+        """
+        P = self.P
+        nf, nc, n = P.n_fluid, P.n_centre, P.n
+        h, norm = self.h, self.norm
+        skip = np.zeros(n, np.bool_)
+        out = {"skip": skip, "extra_diag": np.zeros(nc), "t_ghost": np.zeros((nf, 3)),
+               "r_ghost": np.zeros((nf, 2))}
+        if self.FREE_SURFACE == "ghost":
+            # dry boundary particles (air): under half of their fluid side holds fluid and no fluid is close
+            s_f, s_b = ops.fluid_boundary_sums(x, self.volume0, nf, nc, offsets, indices, h, norm)
+            fluid = np.zeros(nc, np.bool_)
+            fluid[:nf] = True
+            touch = ops.near_flagged(x, fluid, nf, nc, offsets, indices, 1.2 * self.scene.spacing)
+            dry = (s_f[nf:] < 0.5 * np.maximum(1.0 - s_b[nf:], 1e-12)) & ~touch[nf:]
+            skip[nf:nc] = dry
+            skip[nc:] = dry[P.wall_of[nc - nf:] - nf]
+        S, gs = ops.support_moments(x, self.volume0, skip, nc, offsets, indices, h, norm)
+        nrm = -gs / np.maximum(np.linalg.norm(gs, axis=1), 1e-300)[:, None]
+        near = ops.near_flagged(x, surface, nf, nc, offsets, indices, 2.0 * h)
+        out["near"] = near
+        out["nrm"] = nrm
+        if self.FREE_SURFACE == "dirichlet":
+            out["dirichlet"] = surface.copy()
+            return out
+        tab = self.tab
+        d = np.interp(S, tab["S"], tab["d"])
+        dirichlet = ((S <= 0.5) | (d <= self.GHOST_DMIN * h)) & ~skip[:nc]
+        z = np.clip((self.GHOST_S1 - S) / (self.GHOST_S1 - self.GHOST_S0), 0.0, 1.0)
+        taper = z * z * (3.0 - 2.0 * z)
+        cut = near & ~dirichlet & ~skip[:nc] & (taper > 0.0)
+        out["extra_diag"][cut] = taper[cut] * self.volume0[:nc][cut] * np.interp(d[cut], tab["d"], tab["a1"]) / d[cut]
+        cf = np.flatnonzero(cut[:nf])
+        df = d[cf]
+        nx, ny = nrm[cf, 0], nrm[cf, 1]
+        bn = np.interp(df, tab["d"], tab["b"]) * taper[cf]
+        bt = np.interp(df, tab["d"], tab["bt"]) * taper[cf]
+        tg = out["t_ghost"]
+        tg[cf, 0] = -(bn * nx * nx + bt * ny * ny)
+        tg[cf, 1] = -(bn - bt) * nx * ny
+        tg[cf, 2] = -(bn * ny * ny + bt * nx * nx)
+        out["r_ghost"][cf] = (bn / df)[:, None] * nrm[cf]
+        out["dirichlet"] = dirichlet
+        out["d"] = d
+        return out
+
+    def _balance(self, x, rho_star, offsets, indices, sf):
+        """Hydrostatic balance of the divergence source, per centre (1/s^2; zero near the free surface).
+
+        At rest ``u* = g dt`` and the source is the divergence ``D(g)`` of the wall jump; the
+        hydrostatic pressure ``P_g = rho0 g . x`` satisfies the discrete PPE only if
+        ``L(P_g) = D(g)``, which the Shao-Lo Laplacian without dummies and the wall jump do
+        not (the first step gives 89 % of hydrostatic, the rest is made up by a slow flow
+        into the walls that nothing stops at alpha = 0). Returns ``D(g) - (-M_pairs P_g / V)``
+        (``M P = -V source``), so that ``source - balance`` has ``P_g`` as its solution at rest:
+        the gravity part of the source is replaced by its discrete hydrostatic pressure.
+        """
+        P = self.P
+        nf, nc = P.n_fluid, P.n_centre
+        pg = self.rho0 * (x[:nc] @ self.g)
+        lap = pair_laplacian(x, pg, self.volume0, sf["skip"], nc, offsets, indices, self.h, self.norm,
+                             self.eta2, self.rho0)
+        ug = np.zeros((P.n, 2))
+        ug[:nf] = self.g
+        dg = ops.velocity_divergence_wet(x, ug, rho_star, P.mass, sf["skip"], nc, offsets, indices, self.h, self.norm)
+        if self.FREE_SURFACE == "ghost":
+            # ghosts: hydrostatic pressure at depth d under the surface, P_h = rho0 (-g . n) d
+            lap += sf["extra_diag"] * self.rho0 * np.maximum(-(sf["nrm"] @ self.g), 0.0) * sf["d"]
+            bal = dg + lap / self.volume0[:nc]
+        else:
+            bal = dg + lap / self.volume0[:nc]
+            bal[sf["near"]] = 0.0  # truncated rows under a Dirichlet surface: no consistent balance
+        off = sf["dirichlet"] | sf["skip"][:nc]
+        bal[off] = 0.0
+        hyd = -lap / self.volume0[:nc]
+        hyd[off] = 0.0
+        return bal, hyd
+
+    def _gradient(self, x, p, offsets, indices, sf):
+        """``grad P / rho0`` of the fluid particles (``p`` with the dummy pressures set)."""
+        nf, h, norm, rho0 = self.P.n_fluid, self.h, self.norm, self.rho0
+        if self.GRADIENT == "renormalised":
+            return ops.renormalised_pressure_gradient(x, p, self.volume0, sf["skip"], rho0, nf, offsets, indices,
+                                                      h, norm, sf["t_ghost"], sf["r_ghost"])
+        return ops.symmetric_pressure_gradient(x, p, self.P.mass, rho0, nf, offsets, indices, h, norm)
+
+    def _dummy_pressure(self, p, x):
+        """Dummy pressures from their wall particle's (plus the hydrostatic offset by default)."""
+        P = self.P
+        nc = P.n_centre
+        wo = P.wall_of[nc - P.n_fluid:]
+        p[nc:] = p[wo]
+        if self.DUMMY_PRESSURE == "hydrostatic":
+            # Neumann condition of a fixed wall under gravity: dP/dn = rho0 g . n
+            p[nc:] += self.rho0 * ((x[nc:] - x[wo]) @ self.g)
+
+    def _shift(self, x, u, dt, offsets, indices, sf, surface):
+        """Shifting displacement of the fluid particles at ``x`` (see the class attributes)."""
+        nf = self.P.n_fluid
+        near = sf["near"][:nf]
+        cap = 0.05 * self.scene.spacing
+        dr = np.zeros((nf, 2))
+        # surface particles shift along the surface only (their truncated support gives a spurious
+        # outward grad C); the shifting kernel's support (1.8 D0) is complete from the second row on
+        tang = surface if self.SHIFT_NEAR == "surface_tangential" else near
+        vtang = surface if self.SHIFT_VELOCITY_NEAR == "surface_tangential" else near
+        if self.shift > 0.0:
+            c = np.full(nf, self.shift)
+            if self.SHIFT_NEAR == "off":
+                c[near] = 0.0
+            dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], tang, nf, offsets, indices,
+                                         self.hs, self.norm_s, c, cap)
+        if self.SHIFT_VELOCITY > 0.0:
+            speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))
+            c = self.SHIFT_VELOCITY * speed * dt / self.hs
+            dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], vtang, nf, offsets, indices,
+                                         self.hs, self.norm_s, c, cap)
+        return dr
 
     def _check_state(self, x_new, u_new, p_new, dt):
         nf = self.P.n_fluid

@@ -5,6 +5,10 @@ particles, ``[n_centre, N)`` dummy particles. ``r_ab = r_a - r_b`` and
 ``grad_a W_ab = dW/dr (r_ab) r_ab / |r_ab|``, so ``r_ab . grad_a W_ab = r dW/dr``.
 Every pass loops over the neighbour list of a centre and only writes that centre's
 entry (gather), so all passes are ``prange``-parallel without races.
+
+Passes that take a ``skip`` mask (length N) ignore neighbours ``b`` with ``skip[b]``
+set: the dry boundary particles above a free surface, which stand for air (see
+:meth:`ispher.step.ISPHStep._surface_model`).
 """
 import numpy as np
 
@@ -169,44 +173,195 @@ def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_
 
 
 @jit_parallel
-def fickian_shift(x, volume, surface, n_fluid, offsets, indices, h, norm, coeff, d0, max_frac):
-    """Particle shifting ``dr_a = -D grad C_a``, ``D = coeff h^2`` (Xu et al. 2009; Lind et al. 2012).
-
-    ``grad C_a = sum_b V_b (1 + 0.2 (W_ab / W(D0))^4) grad_a W_ab`` (Lind et al. 2012
-    eq. 13, the tensile term keeps pairs from clumping). Not part of the thesis: an
-    option that keeps a square lattice from re-arranging along diagonals under
-    pressure. Free-surface particles and particles next to them are not shifted
-    (their concentration gradient is a truncation artefact, shifting would inflate
-    the surface); each shift is capped at ``max_frac * D0``.
-    """
-    dr = np.zeros((n_fluid, 2))
-    w_d0 = w_cubic(d0, h, norm)
-    for a in prange(n_fluid):
-        if surface[a]:
-            continue
-        gx = 0.0
-        gy = 0.0
-        near_surface = False
+def velocity_divergence_wet(x, u, rho, mass, skip, n_centre, offsets, indices, h, norm):
+    """``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` over the neighbours not skipped."""
+    div_u = np.empty(n_centre)
+    for a in prange(n_centre):
+        su = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
-            if b < n_fluid and surface[b]:
-                near_surface = True
+            if skip[b]:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r = np.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            f = dwdr_cubic(r, h, norm) / r
+            su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
+        div_u[a] = su / rho[a]
+    return div_u
+
+
+@jit_parallel
+def fluid_boundary_sums(x, volume, n_fluid, n_centre, offsets, indices, h, norm):
+    """Shepard sums ``sum_b V_b W_ab`` (self included) split into fluid and boundary neighbours."""
+    s_f = np.zeros(n_centre)
+    s_b = np.zeros(n_centre)
+    w0 = w_cubic(0.0, h, norm)
+    for a in prange(n_centre):
+        sf = 0.0
+        sb = 0.0
+        if a < n_fluid:
+            sf = volume[a] * w0
+        else:
+            sb = volume[a] * w0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            w = w_cubic(np.sqrt(dx * dx + dy * dy), h, norm)
+            if b < n_fluid:
+                sf += volume[b] * w
+            else:
+                sb += volume[b] * w
+        s_f[a] = sf
+        s_b[a] = sb
+    return s_f, s_b
+
+
+@jit_parallel
+def near_flagged(x, flag, n_fluid, n_centre, offsets, indices, radius):
+    """Centres that are flagged themselves or have a flagged fluid particle closer than ``radius``."""
+    out = np.zeros(n_centre, np.bool_)
+    s2 = radius * radius
+    for a in prange(n_centre):
+        if flag[a]:
+            out[a] = True
+            continue
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            if b >= n_fluid or not flag[b]:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            if dx * dx + dy * dy < s2:
+                out[a] = True
                 break
+    return out
+
+
+@jit_parallel
+def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
+    """Shepard sum and its gradient over the kernel support present around each centre.
+
+    ``S_a = sum_b V_b W_ab`` (self included; 1 with full support) and
+    ``grad S_a = sum_b V_b grad_a W_ab``, which points into the fluid where the support
+    is cut by a free surface. Neighbours with ``skip[b]`` set are absent.
+    """
+    sh = np.zeros(n_centre)
+    gs = np.zeros((n_centre, 2))
+    w0 = w_cubic(0.0, h, norm)
+    for a in prange(n_centre):
+        s = volume[a] * w0
+        gx = 0.0
+        gy = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            if skip[b]:
+                continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
             r = np.sqrt(dx * dx + dy * dy)
             if r <= 0.0 or r >= 2.0 * h:
                 continue
-            q = w_cubic(r, h, norm) / w_d0
-            f = volume[b] * (1.0 + 0.2 * q * q * q * q) * dwdr_cubic(r, h, norm) / r
+            s += volume[b] * w_cubic(r, h, norm)
+            f = volume[b] * dwdr_cubic(r, h, norm) / r
             gx += f * dx
             gy += f * dy
-        if near_surface:
+        sh[a] = s
+        gs[a, 0] = gx
+        gs[a, 1] = gy
+    return sh, gs
+
+
+@jit_parallel
+def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, indices, h, norm, t_ghost, r_ghost):
+    """Kernel-gradient-corrected difference gradient (Bonet & Lok 1999) with free-surface ghosts.
+
+    ``(grad P)_a = L_a [sum_b V_b (P_b - P_a) grad_a W_ab + P_a r_ghost[a]]`` with
+    ``L_a = [sum_b V_b grad_a W_ab (r_b - r_a)^T + T_ghost[a]]^-1`` (``t_ghost`` as xx, xy, yy),
+    over the neighbours not skipped. Exact for any linear pressure field on any particle
+    arrangement, and zero for a uniform one: unlike the symmetric form (thesis 2.26) it has
+    no ``2 P_a sum_b V_b grad W_ab`` term, whose stiffness is negative for some lattice modes
+    of the cubic spline at h = 1.3 D0 (a square lattice at rest under pressure is unstable).
+    The ghost terms fill the support missing beyond a free surface with the linear
+    extrapolation of ``P_a`` to ``P = 0`` on the surface (see ``ISPHStep._surface_model``).
+    A near-singular moment matrix (isolated particles) falls back to the plain sum.
+    Returns ``grad P / rho0``.
+    """
+    g = np.zeros((n_fluid, 2))
+    for a in prange(n_fluid):
+        gx = 0.0
+        gy = 0.0
+        txx = t_ghost[a, 0]
+        txy = t_ghost[a, 1]
+        tyy = t_ghost[a, 2]
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            if skip[b]:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r = np.sqrt(dx * dx + dy * dy)
+            if r <= 0.0 or r >= 2.0 * h:
+                continue
+            f = volume[b] * dwdr_cubic(r, h, norm) / r  # V_b grad_a W_ab = f r_ab
+            c = f * (p[b] - p[a])
+            gx += c * dx
+            gy += c * dy
+            txx -= f * dx * dx  # V_b grad_a W_ab (r_b - r_a)^T = -f r_ab r_ab^T
+            txy -= f * dx * dy
+            tyy -= f * dy * dy
+        gx += p[a] * r_ghost[a, 0]
+        gy += p[a] * r_ghost[a, 1]
+        det = txx * tyy - txy * txy
+        if det > 1e-3 * (txx * txx + tyy * tyy):
+            g[a, 0] = (tyy * gx - txy * gy) / det / rho0
+            g[a, 1] = (txx * gy - txy * gx) / det / rho0
+        else:
+            g[a, 0] = gx / rho0
+            g[a, 1] = gy / rho0
+    return g
+
+
+@jit_parallel
+def shift_displacement(x, volume, skip, normal, tangential_only, n_fluid, offsets, indices, hs, norm_s, coeff, cap):
+    """Fickian particle shifting ``dr_a = -D_a grad C_a`` (Xu et al. 2009; Lind et al. 2012).
+
+    ``grad C_a = sum_b V_b grad_a W(r_ab, hs)``, ``D_a = coeff[a] hs^2``. ``hs`` is the
+    shifting kernel's own smoothing length, chosen so that a square lattice is a stable
+    equilibrium of the shift (the lattice sum of the Hessian of W must be positive
+    semi-definite: true at 0.9 D0, false at 1.3 D0, where shifting would amplify diagonal
+    and checkerboard modes). Particles with ``tangential_only`` set (near a free surface,
+    whose truncated support gives a spurious outward ``grad C``) shift along the surface
+    (unit ``normal``) only. Each shift is capped at ``cap``.
+    """
+    dr = np.zeros((n_fluid, 2))
+    for a in prange(n_fluid):
+        if coeff[a] <= 0.0:
             continue
-        sx = -coeff * h * h * gx
-        sy = -coeff * h * h * gy
+        gx = 0.0
+        gy = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            if skip[b]:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r = np.sqrt(dx * dx + dy * dy)
+            if r <= 0.0 or r >= 2.0 * hs:
+                continue
+            f = volume[b] * dwdr_cubic(r, hs, norm_s) / r
+            gx += f * dx
+            gy += f * dy
+        sx = -coeff[a] * hs * hs * gx
+        sy = -coeff[a] * hs * hs * gy
+        if tangential_only[a]:
+            sn = sx * normal[a, 0] + sy * normal[a, 1]
+            sx -= sn * normal[a, 0]
+            sy -= sn * normal[a, 1]
         s = np.sqrt(sx * sx + sy * sy)
-        cap = max_frac * d0
         if s > cap:
             sx *= cap / s
             sy *= cap / s

@@ -11,10 +11,19 @@ particle masses (so a reduced wall spacing keeps the matrix symmetric), and
 
 where ``b`` runs over fluid and wall particles (the unknowns and the Dirichlet
 free-surface particles, P = 0); dummy particles are not in the Laplacian (their
-pressure is the wall particle's, used only in the gradient). M is an M-matrix,
-symmetric and positive definite on every connected component that touches a
-Dirichlet particle; components that do not (a closed box) are pinned by
-:func:`pin_unanchored_components`.
+pressure follows the wall particle's, used only in the gradient), nor are boundary
+particles flagged in ``skip`` (dry walls above a free surface: air).
+
+``extra_diag[a] >= 0`` adds to row ``a``'s diagonal the free-surface ghosts: the kernel
+support missing beyond a free surface is filled with ghost particles whose pressure
+extrapolates linearly to P = 0 on the surface, ``P_g = P_a (1 - s_g / d_a)``; their
+contribution ``sum_g k_ag (P_a - P_g) = P_a sum_g k_ag s_g / d_a`` is diagonal (see
+:meth:`ispher.step.ISPHStep._surface_model`). A positive diagonal keeps M symmetric and
+an M-matrix and anchors the row like a Dirichlet neighbour.
+
+M is symmetric and positive definite on every connected component that touches a
+Dirichlet particle or a ghost; components that do not (a closed box) are pinned by
+:func:`pin_rows` on the representatives :func:`unanchored_rows` returns.
 """
 import numpy as np
 
@@ -23,7 +32,7 @@ from ..engine.kernel import dwdr_cubic
 
 
 @jit_parallel
-def _row_counts(x, n_centre, offsets, indices, row_of, support2):
+def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip):
     n_rows = 0
     for a in range(n_centre):
         if row_of[a] >= 0:
@@ -36,7 +45,7 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2):
         k = 1
         for j in range(offsets[a], offsets[a + 1]):
             b = indices[j]
-            if b >= n_centre or row_of[b] < 0:
+            if b >= n_centre or row_of[b] < 0 or skip[b]:
                 continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
@@ -47,7 +56,7 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2):
 
 
 @jit_parallel
-def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, full_sum):
+def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip):
     nnz = indptr[indptr.shape[0] - 1]
     cols = np.empty(nnz, np.int32)
     vals = np.empty(nnz)
@@ -61,9 +70,10 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
         k = start + 1
         diag = 0.0
         dirichlet = 0.0
-        present = 0.0
         for j in range(offsets[a], offsets[a + 1]):
             b = indices[j]
+            if b >= n_centre or skip[b]:
+                continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
             r2 = dx * dx + dy * dy
@@ -71,9 +81,6 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
                 continue
             r = np.sqrt(r2)
             kab = -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
-            present += kab
-            if b >= n_centre:
-                continue
             diag += kab
             rb = row_of[b]
             if rb >= 0:
@@ -82,12 +89,10 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
                 k += 1
             else:
                 dirichlet += kab
-        if full_sum > 0.0:
-            # kernel support missing beyond the free surface is air at P = 0
-            air = full_sum * volume[a] - present
-            if air > 0.0:
-                diag += air
-                dirichlet += air
+        if extra_diag[a] > 0.0:
+            # free-surface ghosts (pressure extrapolated linearly to P = 0 on the surface)
+            diag += extra_diag[a]
+            dirichlet += extra_diag[a]
         cols[start] = ra
         vals[start] = diag
         anchor[ra] = dirichlet
@@ -105,18 +110,53 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
     return cols, vals, anchor
 
 
-def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, full_sum=0.0):
+def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, extra_diag=None,
+                        skip=None):
     """CSR arrays ``(indptr, cols, vals)`` of M and the Dirichlet weight of each row.
 
     ``row_of[a]`` is the unknown index of centre ``a`` (rows numbered in centre
-    order), or -1 for a Dirichlet (free-surface) particle.
+    order), or -1 for a Dirichlet (free-surface) particle. ``extra_diag`` (per centre,
+    default 0): free-surface ghost weight added to the diagonal; ``skip`` (per particle,
+    default none): neighbours left out of the Laplacian.
     """
-    counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h)
+    if skip is None:
+        skip = np.zeros(x.shape[0], np.bool_)
+    if extra_diag is None:
+        extra_diag = np.zeros(n_centre)
+    counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h, skip)
     indptr = np.zeros(counts.shape[0] + 1, np.int64)
     np.cumsum(counts, out=indptr[1:])
     cols, vals, anchor = _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr,
-                                    full_sum)
+                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip)
     return indptr, cols, vals, anchor
+
+
+@jit_parallel
+def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2, rho0):
+    """``sum_b k_ab (f_a - f_b)`` over the pairs M is built from (centres, no dummies, none skipped).
+
+    The row sums of M applied to a field given on every centre, without Dirichlet or
+    ghost terms (used for the hydrostatic balance of the PPE source).
+    """
+    out = np.zeros(n_centre)
+    support2 = 4.0 * h * h
+    for a in prange(n_centre):
+        if skip[a]:
+            continue
+        acc = 0.0
+        for j in range(offsets[a], offsets[a + 1]):
+            b = indices[j]
+            if b >= n_centre or skip[b]:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r2 = dx * dx + dy * dy
+            if r2 >= support2 or r2 <= 0.0:
+                continue
+            r = np.sqrt(r2)
+            acc += -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0 * (f[a] - f[b])
+        out[a] = acc
+    return out
 
 
 @jit
