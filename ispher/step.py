@@ -39,14 +39,25 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
   particle within 1.2 D0) are air.
 * Dummy pressure (``DUMMY_PRESSURE``): ``P_w + rho0 g . (x_d - x_w)``, the Neumann
   condition of a fixed wall under gravity, instead of ``P_w``.
+* Hydrostatic balance of the source (``WELL_BALANCED``). At rest ``u* = g dt`` and the
+  source is the divergence of the jump at the walls; with dummies kept out of the
+  Laplacian the hydrostatic pressure does not solve that discrete PPE (step 1 gives
+  89 % of it, the rest comes from a slow flow into the walls, 6e-3 m/s into a corner,
+  that nothing stops at alpha = 0). Gravity's share of both source terms (the wall jump
+  of ``g dt``, the free fall ``g dt^2`` in ``rho*``) is replaced by the discrete
+  Laplacian of the hydrostatic field ``rho0 g . x`` (with the ghosts), so that the tank
+  at rest is an exact discrete equilibrium (step 1: 1.005 of hydrostatic, 1e-5 m/s).
 * Density source (``ppe.density_source: compression``): ``rho* < rho0`` is treated as
   expansion only where the support is complete (no free-surface particle within 2h);
   near the surface, where a deficit is mostly truncation, the divergence estimate of
   the same quantity stands in (``DENSITY_EXPANSION``). ``full`` uses the thesis's form.
-* Shifting (``SHIFT``, ``SHIFT_VELOCITY``): not in the thesis. A velocity-scaled shift
-  (Skillen et al. 2013, vanishes at rest) keeps a fast flow ordered with the
-  non-conservative gradient; with alpha = 0 nothing restores particle positions and a
-  weak constant-rate shift does.
+* Shifting (``SHIFT``, ``SHIFT_VELOCITY``): not in the thesis. With the non-conservative
+  (corrected) gradient nothing keeps particles apart: a velocity-scaled shift (Skillen
+  et al. 2013; vanishes at rest) keeps a dam break ordered, and a weak constant-rate
+  shift restores particle positions at rest (alpha = 0 has no other mechanism; lattice
+  shear modes next to the surface grow at ~1 /s without it). The shifting kernel has
+  its own h = 0.9 D0, for which the square lattice is a stable equilibrium (at 1.3 D0
+  Fickian shifting amplifies the same modes as the symmetric gradient).
 """
 from __future__ import annotations
 
@@ -134,8 +145,9 @@ class ISPHStep:
     Class attributes select the discretisation; the defaults hold a tank at rest for
     alpha = 0, 0.05 and 1 (PHYSICS.md acceptance) and keep a dam break ordered. The
     thesis as written is ``GRADIENT = "symmetric"``, ``FREE_SURFACE = "dirichlet"``,
-    ``DUMMY_PRESSURE = "wall"``, ``DENSITY_EXPANSION = "never"``, ``SHIFT = 0``,
-    ``SHIFT_VELOCITY = 0`` (its square lattice at rest is unstable: see the module docstring).
+    ``DUMMY_PRESSURE = "wall"``, ``DENSITY_EXPANSION = "never"``, ``WELL_BALANCED = False``,
+    ``SHIFT = 0``, ``SHIFT_VELOCITY = 0`` (its square lattice at rest is unstable: see the
+    module docstring). Class attributes are read when a step is constructed.
     """
 
     #: Verlet skin of the neighbour list, in D0; one list serves r, r* and r_new.
@@ -202,7 +214,10 @@ class ISPHStep:
         for name, value, allowed in (("GRADIENT", self.GRADIENT, ("renormalised", "symmetric")),
                                      ("FREE_SURFACE", self.FREE_SURFACE, ("ghost", "dirichlet")),
                                      ("DUMMY_PRESSURE", self.DUMMY_PRESSURE, ("hydrostatic", "wall")),
-                                     ("DENSITY_EXPANSION", self.DENSITY_EXPANSION, ("full_support", "never"))):
+                                     ("DENSITY_EXPANSION", self.DENSITY_EXPANSION, ("full_support", "never")),
+                                     ("SHIFT_NEAR", self.SHIFT_NEAR, ("surface_tangential", "off")),
+                                     ("SHIFT_VELOCITY_NEAR", self.SHIFT_VELOCITY_NEAR,
+                                      ("near_tangential", "surface_tangential"))):
             if value not in allowed:
                 raise ValueError(f"ISPHStep.{name} = {value!r}: expected one of {allowed}")
         if self.FREE_SURFACE == "ghost" and self.GRADIENT != "renormalised":
@@ -288,7 +303,7 @@ class ISPHStep:
         s_rho = (rho0 - rho_star) / (rho0 * dt * dt)
         if self.WELL_BALANCED:
             # gravity's share of each source term replaced by the discrete hydrostatic balance
-            bal_div, hyd = self._balance(x_star, rho_star, offsets, indices, sf)
+            bal_div, hyd, off = self._balance(x_star, rho_star, offsets, indices, sf)
             s_div -= bal_div
             if self.alpha > 0.0:
                 # rho* includes the free fall g dt^2 of this step
@@ -297,7 +312,9 @@ class ISPHStep:
                 rho_now = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
                 x_fall[:nf] += self.g * dt * dt
                 rho_fall = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
-                s_rho -= (rho_now - rho_fall) / (rho0 * dt * dt) - hyd
+                fall = (rho_now - rho_fall) / (rho0 * dt * dt)
+                fall[off] = 0.0
+                s_rho -= fall - hyd
         if self.compression_only:
             if self.DENSITY_EXPANSION == "full_support":
                 cut = (sf["near"] | skip[:nc]) & (s_rho > 0.0)
@@ -441,15 +458,17 @@ class ISPHStep:
         return out
 
     def _balance(self, x, rho_star, offsets, indices, sf):
-        """Hydrostatic balance of the divergence source, per centre (1/s^2; zero near the free surface).
+        """Hydrostatic balance of the PPE source, per centre (1/s^2).
 
         At rest ``u* = g dt`` and the source is the divergence ``D(g)`` of the wall jump; the
         hydrostatic pressure ``P_g = rho0 g . x`` satisfies the discrete PPE only if
         ``L(P_g) = D(g)``, which the Shao-Lo Laplacian without dummies and the wall jump do
         not (the first step gives 89 % of hydrostatic, the rest is made up by a slow flow
-        into the walls that nothing stops at alpha = 0). Returns ``D(g) - (-M_pairs P_g / V)``
-        (``M P = -V source``), so that ``source - balance`` has ``P_g`` as its solution at rest:
-        the gravity part of the source is replaced by its discrete hydrostatic pressure.
+        into the walls that nothing stops at alpha = 0). Returns ``bal = D(g) - hyd`` with
+        ``hyd = -M_pairs P_g / V`` (``M P = -V source``; ghosts included), so that
+        ``source - bal`` has ``P_g`` as its solution at rest: gravity's share of the source is
+        replaced by its discrete hydrostatic pressure; and the rows left alone (Dirichlet, dry,
+        and under a Dirichlet surface the truncated rows, where no consistent balance exists).
         """
         P = self.P
         nf, nc = P.n_fluid, P.n_centre
@@ -459,18 +478,17 @@ class ISPHStep:
         ug = np.zeros((P.n, 2))
         ug[:nf] = self.g
         dg = ops.velocity_divergence_wet(x, ug, rho_star, P.mass, sf["skip"], nc, offsets, indices, self.h, self.norm)
+        off = sf["dirichlet"] | sf["skip"][:nc]
         if self.FREE_SURFACE == "ghost":
             # ghosts: hydrostatic pressure at depth d under the surface, P_h = rho0 (-g . n) d
             lap += sf["extra_diag"] * self.rho0 * np.maximum(-(sf["nrm"] @ self.g), 0.0) * sf["d"]
-            bal = dg + lap / self.volume0[:nc]
         else:
-            bal = dg + lap / self.volume0[:nc]
-            bal[sf["near"]] = 0.0  # truncated rows under a Dirichlet surface: no consistent balance
-        off = sf["dirichlet"] | sf["skip"][:nc]
-        bal[off] = 0.0
+            off = off | sf["near"]  # truncated rows under a Dirichlet surface: no consistent balance
         hyd = -lap / self.volume0[:nc]
+        bal = dg - hyd
+        bal[off] = 0.0
         hyd[off] = 0.0
-        return bal, hyd
+        return bal, hyd, off
 
     def _gradient(self, x, p, offsets, indices, sf):
         """``grad P / rho0`` of the fluid particles (``p`` with the dummy pressures set)."""
