@@ -9,8 +9,8 @@ particles:
   spacing: 0.004
   smoothing_ratio: 1.3     # h = 1.3 D0 (the thesis does not state h; see README)
 geometry:
-  # CHOSEN: the thesis gives no tank height; 0.5 m is well above the run-up on the right wall.
-  tank: {length: 1.18, height: 0.5}
+  # CHOSEN: the thesis gives no tank height; 1.0 m: the run-up jet on the right wall exceeds 0.5 m at D0 = 0.01 m (measured).
+  tank: {length: 1.18, height: 1.0}
   fluid_blocks:
     - {name: column, origin: [0.0, 0.0], size: [0.68, 0.12]}
 ppe:
