@@ -115,5 +115,48 @@ def check(case_file, overrides, schema):
                f"h = {scene.h:.4g} m, {len(scene.probes)} probes)")
 
 
+@main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--vary", "variations", multiple=True, required=True, metavar="KEY=SPEC",
+              help="A case key and its values (repeatable; the sweep is the product): a comma list "
+                   "--vary ppe.alpha=0,0.03,1 or a range start:stop:step (stop included) --vary ppe.alpha=0:1:0.05.")
+@click.option("--jobs", type=click.IntRange(min=1), default=None,
+              help="Worker processes (default: the number of cores).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Sweep directory (default: out/<case stem>_sweep); one folder per member.")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+              help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+@click.option("--metric", default=None, metavar="PROBE:max",
+              help="What sweep.png plots against the first varied key (default: the first probe's max).")
+@_set_option
+@click.option("--quiet", is_flag=True, help="No progress display.")
+def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, quiet):
+    """Run CASE_FILE for every combination of the --vary values; write DIR/sweep.csv and DIR/sweep.png.
+
+    Members already complete in DIR (summary.json ok, same resolved case) are skipped, so a
+    stopped sweep continues where it was. Exit 1 if any member failed.
+    """
+    from .sweep import SweepError, parse_vary
+    from .sweep.driver import run_sweep
+
+    out_dir = out_dir or Path("out") / f"{case_file.stem}_sweep"
+    try:
+        parsed = [parse_vary(v) for v in variations]
+        result = run_sweep(case_file, parsed, out_dir=out_dir, base_overrides=overrides, jobs=jobs,
+                           scheduler=scheduler, metric=metric, progress=not quiet,
+                           command="ispher " + " ".join(sys.argv[1:]))
+    except SweepError as err:
+        click.echo(f"ispher: invalid sweep\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    n = len(result.rows)
+    click.echo(f"{n} members: {n - result.n_failed} ok ({result.n_skipped} already complete), "
+               f"{result.n_failed} failed; {result.table_path}, {result.plot_path}")
+    for row in result.rows:
+        if row["status"] != "ok":
+            click.echo(f"  failed: {row['member']}: {row['reason']}", err=True)
+    if result.n_failed:
+        sys.exit(EXIT_FAILED)
+
+
 if __name__ == "__main__":
     main()
