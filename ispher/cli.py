@@ -158,5 +158,59 @@ def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, qu
         sys.exit(EXIT_FAILED)
 
 
+@main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--target", required=True, metavar="PROBE:max=VALUE | PROBE:csv=PATH",
+              help="What to match: a probe's peak (A:max=1576.9) or its time series (A:csv=exp.csv, "
+                   "columns t and the probe; RMS error).")
+@click.option("--key", default="ppe.alpha", show_default=True, help="The real-valued case key to calibrate.")
+@click.option("--range", "value_range", default="0:1", show_default=True, metavar="LO:HI",
+              help="Search interval of the key.")
+@click.option("--tol", type=click.FloatRange(min=0.0), default=None,
+              help="Stop when |error| <= TOL (metric units; default 1 % of a peak target, 0 for a series).")
+@click.option("--xtol", type=click.FloatRange(min=0.0, min_open=True), default=None,
+              help="Stop when the bracket is narrower than XTOL (default 0.5 % of the range).")
+@click.option("--max-runs", type=click.IntRange(min=2), default=12, show_default=True, help="At most this many runs.")
+@click.option("--jobs", type=click.IntRange(min=1), default=2, show_default=True,
+              help="Worker processes (the two ends of the range run at once).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Directory of the evaluations (default: out/<case stem>_calibrate); one folder per run.")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Run on this Dask scheduler.")
+@_set_option
+def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, out_dir, scheduler, overrides):
+    """Find the KEY value in --range whose run of CASE_FILE best matches --target (bracketing search).
+
+    Prints each evaluation (value, metric, error) and writes DIR/calibrate.csv. Exit 1 if
+    the search stopped without reaching the tolerance.
+    """
+    from .sweep import SweepError
+    from .sweep.calibrate import CalibrationFailed, calibrate as run_calibration, parse_range
+
+    out_dir = out_dir or Path("out") / f"{case_file.stem}_calibrate"
+
+    def show(ev):
+        metric = "-" if ev.metric is None else f"{ev.metric:.6g}"
+        error = f"error {ev.error:+.6g}" if ev.error is not None else f"{ev.status}: {ev.reason}"
+        click.echo(f"run {ev.index + 1}: {key} = {ev.value:.6g}  metric {metric}  {error}")
+
+    try:
+        lo, hi = parse_range(value_range)
+        result = run_calibration(case_file, key=key, target=target, lo=lo, hi=hi, out_dir=out_dir, tol=tol,
+                                 xtol=xtol, max_runs=max_runs, base_overrides=overrides, jobs=jobs,
+                                 scheduler=scheduler, on_evaluation=show, command="ispher " + " ".join(sys.argv[1:]))
+    except SweepError as err:
+        click.echo(f"ispher: invalid calibration\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except CalibrationFailed as err:
+        click.echo(f"ispher: calibration failed: {err}", err=True)
+        sys.exit(EXIT_FAILED)
+    b = result.best
+    click.echo(f"{'converged' if result.converged else 'NOT converged'} ({result.stop_reason}; "
+               f"{result.method}, {len(result.evaluations)} runs): {key} = {b.value:.6g}, metric {b.metric:.6g}, "
+               f"error {b.error:+.6g} against {result.target.describe()}; table {result.table_path}")
+    if not result.converged:
+        sys.exit(EXIT_FAILED)
+
+
 if __name__ == "__main__":
     main()

@@ -213,13 +213,13 @@ def case_fingerprint(case) -> str:
     return hashlib.sha256(dump_case(case, extra={}).encode()).hexdigest()[:16]
 
 
-def resolve_members(case_file: str | Path, members: Sequence[Member], *,
-                    base_overrides: Sequence[str] = ()) -> list[ResolvedMember]:
+def resolve_members(case_file: str | Path, members: Sequence[Member], *, base_overrides: Sequence[str] = (),
+                    varied_label: str = "--vary {key}") -> list[ResolvedMember]:
     """Load and validate every member's case; one :class:`SweepError` with all problems if any fail.
 
     The problem lines are the case loader's (file or ``--set KEY=VALUE``, key, value,
     what is allowed). A problem with a varied key is reported as ``--vary KEY: ...``
-    once (an unknown key is unknown for every value); a problem that only some
+    (``varied_label``) once (an unknown key is unknown for every value); a problem that only some
     members have is prefixed with the member's folder name; the rest are listed once.
     """
     from ..case import CaseError, dump_case, load_case
@@ -233,7 +233,7 @@ def resolve_members(case_file: str | Path, members: Sequence[Member], *,
             for p in err.problems:
                 for key, override in zip(m.params, m.overrides):
                     if p.startswith(f"--set {override}: "):
-                        p = f"--vary {key}: " + p[len(f"--set {override}: "):]
+                        p = varied_label.format(key=key) + ": " + p[len(f"--set {override}: "):]
                         break
                 lines.append(p)
             per_member.append((m, lines))
@@ -244,7 +244,8 @@ def resolve_members(case_file: str | Path, members: Sequence[Member], *,
         for _, lines in per_member:
             for p in set(lines):
                 count[p] = count.get(p, 0) + 1
-        problems = [p if (p.startswith("--vary ") or count[p] == len(members)) else f"member {m.name}: {p}"
+        varied = tuple(varied_label.format(key=k) + ": " for k in members[0].params)
+        problems = [p if (p.startswith(varied) or count[p] == len(members)) else f"member {m.name}: {p}"
                     for m, lines in per_member for p in lines]
         raise SweepError(problems)
     return resolved

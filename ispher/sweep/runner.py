@@ -151,27 +151,54 @@ Task = tuple[str, str, str]  # (member name, resolved case text, output folder)
 
 
 class LocalPool:
-    """Members in ``jobs`` spawned worker processes (spawn, not fork: numba and threads)."""
+    """Members in ``jobs`` spawned worker processes (spawn, not fork: numba and threads).
+
+    Used as a context manager the pool stays up between :meth:`run` calls (a calibration's
+    evaluations then pay the worker start-up and JIT-cache load once); otherwise each
+    :meth:`run` starts and stops its own pool.
+    """
 
     def __init__(self, jobs: int | None = None):
         self.jobs = max(1, int(jobs or os.cpu_count() or 1))
+        self._pool = None
+        self._depth = 0
 
     @property
     def workers(self) -> int:
         return self.jobs
 
-    def run(self, tasks: Sequence[Task], command: str | None = None) -> Iterator[tuple[str, dict]]:
+    def _new_pool(self, n: int):
         import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures import ProcessPoolExecutor
+
+        return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
+                                   initializer=_limit_numba_threads)
+
+    def __enter__(self):
+        if self._pool is None:
+            self._pool = self._new_pool(self.jobs)
+        self._depth += 1
+        return self
+
+    def __exit__(self, *exc):
+        self._depth -= 1
+        if self._depth == 0:
+            self._pool.shutdown(cancel_futures=True)
+            self._pool = None
+
+    def run(self, tasks: Sequence[Task], command: str | None = None) -> Iterator[tuple[str, dict]]:
+        from concurrent.futures import as_completed
 
         if not tasks:
             return
-        with ProcessPoolExecutor(max_workers=min(self.jobs, len(tasks)),
-                                 mp_context=multiprocessing.get_context("spawn"),
-                                 initializer=_limit_numba_threads) as pool:
+        pool = self._pool or self._new_pool(min(self.jobs, len(tasks)))
+        try:
             futures = {pool.submit(run_member, text, out, command): name for name, text, out in tasks}
             for fut in as_completed(futures):
                 yield futures[fut], _result_or_failure(fut)
+        finally:
+            if pool is not self._pool:
+                pool.shutdown(cancel_futures=True)
 
 
 class DaskCluster:
@@ -186,6 +213,22 @@ class DaskCluster:
                               "which is not installed; install the extra: pip install 'ispher[cluster]' "
                               "(or pip install 'dask[distributed]')"]) from None
         self.address, self._client, self._own = address, client, False
+        self._depth = 0
+
+    def __enter__(self):
+        self._connect()
+        self._depth += 1
+        return self
+
+    def __exit__(self, *exc):
+        self._depth -= 1
+        if self._depth == 0:
+            self._disconnect()
+
+    def _disconnect(self) -> None:
+        if self._own and self._client is not None:
+            self._client.close()
+            self._client, self._own = None, False
 
     def _connect(self):
         if self._client is None:
@@ -213,9 +256,8 @@ class DaskCluster:
             for fut in as_completed(futures):
                 yield futures[fut], _result_or_failure(fut)
         finally:
-            if self._own:
-                client.close()
-                self._client = None
+            if self._depth == 0:
+                self._disconnect()
 
 
 def _result_or_failure(fut) -> dict:
