@@ -273,6 +273,7 @@ class Simulation:
             extra={"case": case.name, "ispher_version": __version__, "guard": guard,
                    "resumed_from": self.resumed_from,
                    "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
+                   "alpha_source": case.ppe.alpha_source,
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),
                    "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0})

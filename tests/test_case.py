@@ -175,7 +175,7 @@ def test_unknown_key_inside_list_item(tmp_path):
 def test_out_of_range(tmp_path):
     err = problems_of(write(tmp_path, modified(ppe="{alpha: 1.5}")))
     line = one_line(err, "x.yaml: ppe.alpha = 1.5: must be <= 1")
-    assert "(weight of the density-invariant source term, 0..1)" in line
+    assert "(weight of the density-invariant source term, 0..1 or 'auto')" in line
 
 
 def test_wrong_type(tmp_path):
@@ -409,10 +409,11 @@ def test_schema_description_and_json_schema():
                 "geometry.walls[].points", "probes[].position", "boundaries.dummy_layers"):
         assert f"\n{key}: " in text, key
     assert "particles.spacing: float (required)" in text
-    assert "ppe.alpha: float = 0.05" in text
+    assert "ppe.alpha: float | 'auto' = 0.05" in text
     schema = Case.model_json_schema()
     json.dumps(schema)
-    assert schema["$defs"]["PPE"]["properties"]["alpha"]["maximum"] == 1.0
+    alpha = schema["$defs"]["PPE"]["properties"]["alpha"]["anyOf"]  # a number 0..1 or 'auto'
+    assert alpha[0]["maximum"] == 1.0 and alpha[1]["const"] == "auto"
 
 
 def test_every_field_has_a_description():

@@ -29,7 +29,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "PPE", "FreeSurface", "Time", "Output", "Probe",
+    "Physics", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Probe",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
 
@@ -196,12 +196,28 @@ class Physics(_Model):
         "Shao 2002 / Morris form, nu = fluid.viscosity) or 'none'.")
 
 
+class AlphaAuto(_Model):
+    """Flow scales from which ``ppe.alpha: auto`` takes alpha (thesis 4.6, fig. 4.28)."""
+
+    height: PositiveReal = _field(
+        ..., "Height scale H of the flow: the dam (water column) height, or the wave height.",
+        unit="m", allowed="> 0")
+    length: PositiveReal = _field(
+        ..., "Horizontal length scale L: the run from the dam to the wall, or the length of the "
+        "slope over which the wave deforms.", unit="m", allowed="> 0")
+
+
+ALPHA_GIVEN = "ppe.alpha"
+
+
 class PPE(_Model):
     """Pressure Poisson equation and its solver."""
 
-    alpha: Real = _field(
+    alpha: Annotated[float, Field(ge=0.0, le=1.0), BeforeValidator(_not_bool_number)] | Literal["auto"] = _field(
         0.05, "Weight of the density-invariant source term (thesis eq. 4.1): source = "
-        "alpha (rho0 - rho*)/(rho0 dt^2) + (1 - alpha) div(u*)/dt.", ge=0.0, le=1.0)
+        "alpha (rho0 - rho*)/(rho0 dt^2) + (1 - alpha) div(u*)/dt. 'auto': from the flow's "
+        "height-to-length ratio ppe.alpha_auto (thesis 4.6); the resolved case then holds the "
+        "number and ppe.alpha_source says where it came from.", allowed="0..1 or 'auto'")
     tol: Real = _field(1e-8, "Relative residual at which the PCG iteration stops.",
                        ge=1e-14, le=1e-2)
     max_iter: Integer = _field(500, "Maximum number of PCG iterations per solve.",
@@ -216,6 +232,42 @@ class PPE(_Model):
     on_failure: Literal["stop", "warn"] = _field(
         "stop", "What a PPE solve that does not converge does: stop the run (status "
         "'failed') or warn and continue.")
+    alpha_auto: AlphaAuto | None = _field(
+        None, "Flow scales {height: H, length: L} for alpha: auto (thesis 4.6); null otherwise.")
+    alpha_source: str = _field(
+        ALPHA_GIVEN, "Where the alpha used came from: 'ppe.alpha' (given) or the thesis 4.6 fit "
+        "with its H/L. Written by ispher into the resolved case; a value given is replaced.")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _resolve_auto_alpha(cls, data: Any) -> Any:
+        """``alpha: auto`` -> the number from ``alpha_auto`` (H, L), recorded in ``alpha_source``.
+
+        A resolved case read back (a number, ``alpha_auto`` and an 'auto: ...' source that
+        the fit reproduces) keeps its source; any other number is 'ppe.alpha'.
+        """
+        if not isinstance(data, dict):
+            return data
+        from .alpha_fit import alpha_from_height_length
+
+        data = dict(data)
+        scales = data.get("alpha_auto")
+        estimate = None
+        if isinstance(scales, dict):
+            h, L = scales.get("height"), scales.get("length")
+            if all(isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0 for v in (h, L)):
+                estimate = alpha_from_height_length(float(h), float(L))
+        if data.get("alpha") == "auto":
+            if scales is None:
+                data["alpha_auto"] = {}  # reported as ppe.alpha_auto.height / .length: required key missing
+            if estimate is not None:
+                data["alpha"], data["alpha_source"] = estimate.value, estimate.source
+            return data
+        given = data.get("alpha", 0.05)
+        keeps = (estimate is not None and isinstance(given, (int, float)) and not isinstance(given, bool)
+                 and abs(given - estimate.value) <= 1e-12 and str(data.get("alpha_source", "")).startswith("auto"))
+        data["alpha_source"] = estimate.source if keeps else ALPHA_GIVEN
+        return data
 
 
 class FreeSurface(_Model):
