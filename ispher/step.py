@@ -70,6 +70,7 @@ import scipy.sparse as sp
 from .engine import operators as ops
 from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
+from .engine.turbulence import sps_acceleration
 from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
 from .ppe.solver import PPESolver
 
@@ -200,6 +201,7 @@ class ISPHStep:
         self.g = np.asarray(case.fluid.gravity, float)
         self.nu = case.fluid.viscosity
         self.viscous = case.physics.viscosity == "laminar" and self.nu > 0.0
+        self.turbulence = case.physics.turbulence  # SPS (thesis 3.7); None: off
         self.no_slip = bool(case.boundaries.no_slip)
         self.alpha = float(case.ppe.alpha)
         self.compression_only = case.ppe.density_source == "compression"
@@ -276,6 +278,10 @@ class ISPHStep:
         if self.viscous:
             acc += ops.laminar_viscosity(x, u, P.rho, P.mass, nf, nc, offsets, indices, h, norm,
                                          self.nu, self.eta2, self.no_slip)
+        if self.turbulence:
+            sps = self.turbulence
+            acc += sps_acceleration(x, u, self.volume0, nf, nc, offsets, indices, h, norm, sps.cs, sps.ci,
+                                    sps.mixing_length_ratio * self.scene.spacing)
         u_star = u.copy()
         u_star[:nf] += acc * dt
         x_star = x.copy()

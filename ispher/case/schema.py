@@ -29,7 +29,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Probe",
+    "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Probe",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
 
@@ -188,12 +188,29 @@ class Boundaries(_Model):
     no_slip: bool = _field(True, "No-slip (true) or free-slip (false) walls.")
 
 
+class Turbulence(_Model):
+    """Sub-particle-scale turbulence (thesis 3.7, eq. 3.29-3.33; Gotoh et al. 2001, Lo & Shao 2002)."""
+
+    model: Literal["sps"] = _field(
+        "sps", "Turbulence model: 'sps', the Smagorinsky eddy viscosity nu_T = (C_s X)^2 |S| "
+        "with the SPS stress 2 nu_T S - (2/3) k I added to the prediction step.")
+    cs: Real = _field(0.12, "Smagorinsky constant C_s (0.12 Lo & Shao 2002; the thesis used "
+                      "about 0.25 on the dam break, 4.5).", gt=0.0, le=1.0)
+    ci: Real = _field(
+        0.0, "Constant C_I of the SPS turbulent kinetic energy k = C_I X^2 |S|^2 (0.0066 in "
+        "Dalrymple & Rogers 2006); 0 leaves the isotropic part to the pressure.", ge=0.0, le=0.1)
+    mixing_length_ratio: Real = _field(
+        1.0, "Mixing length X over the particle spacing D0 (the thesis: X = D0).", gt=0.0, le=4.0)
+
+
 class Physics(_Model):
     """Which physical terms are switched on."""
 
     viscosity: Literal["laminar", "none"] = _field(
         "laminar", "Viscous term of the momentum equation: 'laminar' (thesis 2.34, Lo & "
         "Shao 2002 / Morris form, nu = fluid.viscosity) or 'none'.")
+    turbulence: Turbulence | None = _field(
+        None, "SPS turbulence, e.g. {model: sps, cs: 0.12}; null (the default) for none.")
 
 
 class AlphaAuto(_Model):
