@@ -170,7 +170,23 @@ class Simulation:
     def point_data(self):
         P = self.particles
         return {"pressure": P.p, "velocity": P.u, "density": P.rho, "kind": P.kind.astype(np.int32),
-                "free_surface": P.free_surface.astype(np.int32), "id": P.id}
+                "free_surface": P.free_surface.astype(np.int32), "id": P.id, **self.error_fields()}
+
+    def error_fields(self):
+        """Where the errors of E_den and E_div sit (thesis 5.5.2): per particle
+        ``density_error = (rho - rho0) / rho0`` (summation density) and ``divergence`` = div u
+        (1/s), by the operators of the after-correction diagnostics; 0 on dummy particles."""
+        from .engine.operators import density_and_divergence
+
+        P, st = self.particles, self.stepper
+        nc = P.n_centre
+        offsets, indices = st._list_for(P.x)
+        rho, div = density_and_divergence(P.x, P.u, P.mass, nc, offsets, indices, st.h, st.norm)
+        density_error = np.zeros(P.n)
+        divergence = np.zeros(P.n)
+        density_error[:nc] = (rho - st.rho0) / st.rho0
+        divergence[:nc] = div
+        return {"density_error": density_error, "divergence": divergence}
 
     def write_frame(self, writers):
         t0 = time.perf_counter()
