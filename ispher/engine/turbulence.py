@@ -27,11 +27,24 @@ Conventions as :mod:`ispher.engine.operators`: fluid ``[0, n_fluid)``, wall
 """
 import numpy as np
 
-from .jit import jit_parallel, prange
+from .jit import jit, jit_parallel, prange
 from .kernel import dwdr_cubic
 
 #: a correction matrix with |det| below this times the square of its trace is singular
 SINGULAR = 1e-6
+
+
+@jit
+def corrected_weight(x, volume, factors, a, b, h, norm):
+    """``V_b L_a grad_a W_ab`` as (wx, wy); (0, 0) outside the support or for a == b."""
+    dx = x[a, 0] - x[b, 0]
+    dy = x[a, 1] - x[b, 1]
+    r = np.sqrt(dx * dx + dy * dy)
+    if r <= 0.0 or r >= 2.0 * h:
+        return 0.0, 0.0
+    f = volume[b] * dwdr_cubic(r, h, norm) / r
+    return (f * (factors[a, 0, 0] * dx + factors[a, 0, 1] * dy),
+            f * (factors[a, 1, 0] * dx + factors[a, 1, 1] * dy))
 
 
 @jit_parallel
@@ -83,10 +96,6 @@ def sps_eddy_viscosity(x, u, volume, factors, n_centre, offsets, indices, h, nor
     strain = np.zeros((n_centre, 3))
     nu_t = np.zeros(n_centre)
     for a in prange(n_centre):
-        l00 = factors[a, 0, 0]
-        l01 = factors[a, 0, 1]
-        l10 = factors[a, 1, 0]
-        l11 = factors[a, 1, 1]
         g00 = 0.0  # du/dx
         g01 = 0.0  # du/dy
         g10 = 0.0  # dv/dx
@@ -95,14 +104,7 @@ def sps_eddy_viscosity(x, u, volume, factors, n_centre, offsets, indices, h, nor
             b = indices[k]
             if b >= n_centre:
                 continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
-            if r <= 0.0 or r >= 2.0 * h:
-                continue
-            f = volume[b] * dwdr_cubic(r, h, norm) / r
-            wx = f * (l00 * dx + l01 * dy)
-            wy = f * (l10 * dx + l11 * dy)
+            wx, wy = corrected_weight(x, volume, factors, a, b, h, norm)
             du = u[b, 0] - u[a, 0]
             dv = u[b, 1] - u[a, 1]
             g00 += du * wx
@@ -123,24 +125,13 @@ def sps_stress_divergence(x, volume, factors, stress, n_fluid, n_centre, offsets
     by the corrected difference form (zero for a uniform stress, exact for a linear one)."""
     acc = np.zeros((n_fluid, 2))
     for a in prange(n_fluid):
-        l00 = factors[a, 0, 0]
-        l01 = factors[a, 0, 1]
-        l10 = factors[a, 1, 0]
-        l11 = factors[a, 1, 1]
         ax = 0.0
         ay = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
             if b >= n_centre:
                 continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
-            if r <= 0.0 or r >= 2.0 * h:
-                continue
-            f = volume[b] * dwdr_cubic(r, h, norm) / r
-            wx = f * (l00 * dx + l01 * dy)
-            wy = f * (l10 * dx + l11 * dy)
+            wx, wy = corrected_weight(x, volume, factors, a, b, h, norm)
             txx = stress[b, 0] - stress[a, 0]
             tyy = stress[b, 1] - stress[a, 1]
             txy = stress[b, 2] - stress[a, 2]
