@@ -148,6 +148,10 @@ def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, qu
     except SweepError as err:
         click.echo(f"ispher: invalid sweep\n{err}", err=True)
         sys.exit(EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        click.echo(f"\nispher: sweep interrupted; {out_dir}/sweep.csv lists the members finished so far. "
+                   "Run the same command again to run only the rest.", err=True)
+        sys.exit(EXIT_INTERRUPTED)
     n = len(result.rows)
     click.echo(f"{n} members: {n - result.n_failed} ok ({result.n_skipped} already complete), "
                f"{result.n_failed} failed; {result.table_path}, {result.plot_path}")

@@ -2,6 +2,7 @@
 stop the others, skip-complete re-runs, the table, and the same table from a Dask cluster."""
 import io
 import json
+import os
 import subprocess
 import sys
 
@@ -38,6 +39,7 @@ def test_comma_list_keeps_yaml_types():
     assert parse_spec("0,0.03,1") == (0, 0.03, 1)
     assert parse_spec("ruge_stuben,none") == ("ruge_stuben", "none")
     assert parse_spec("[1.18,0.01],[1.18,0.02]") == ([1.18, 0.01], [1.18, 0.02])
+    assert parse_spec("null,{model: sps, cs: 0.25}") == (None, {"model": "sps", "cs": 0.25})  # SPS off / on
 
 
 @pytest.mark.parametrize("spec, words", [
@@ -99,6 +101,18 @@ def test_cli_bad_sweep_exits_2_and_writes_nothing(tmp_path):
     assert r.returncode == 2
     assert "--vary ppe.alpha: ppe.alpha = 2: must be <= 1" in r.stderr
     assert not (tmp_path / "sweep").exists()
+
+
+def test_cli_sweep_runs_reports_and_skips_on_rerun(tmp_path):
+    case = write_case(tmp_path / "tank.yaml")
+    args = [sys.executable, "-m", "ispher", "sweep", str(case), "--vary", "ppe.alpha=0,1", "--vary",
+            "ppe.max_iter=1", "--jobs", "2", "--out", str(tmp_path / "sweep"), "--metric", "E_den_max"]
+    r = subprocess.run(args, capture_output=True, text=True, timeout=300, env={**os.environ, "CI": ""})
+    assert r.returncode == 1, r.stderr  # both members fail: one PCG iteration
+    assert "2 members: 0 ok (0 already complete), 2 failed" in r.stdout
+    assert "sweep: 2/2 done (2 failed), 0 running, 0 queued" in r.stderr  # plain progress lines off a terminal
+    assert "failed: ppe.alpha=0__ppe.max_iter=1: ppe_not_converged" in r.stderr
+    assert (tmp_path / "sweep" / "sweep.png").exists()
 
 
 def test_metric_names_what_is_allowed():

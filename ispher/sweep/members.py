@@ -119,13 +119,14 @@ def parse_spec(spec: str, *, label: str = "--vary") -> tuple[Any, ...]:
         if abs(n_float - n) <= 1e-9:
             values[-1] = stop  # exactly the stop that was typed
         return tuple(values)
+    raw = _split_commas(text)
+    if any(not item for item in raw):
+        raise SweepError([f"{label}: empty item in the list {text!r}"])
     try:
-        items = [yaml.safe_load(item) for item in _split_commas(text)]
+        items = [yaml.safe_load(item) for item in raw]  # 'null' is a value (e.g. turbulence off)
     except yaml.YAMLError as exc:
         raise SweepError([f"{label}: {text!r} is not a comma list of YAML values "
                           f"({getattr(exc, 'problem', None) or exc})"]) from None
-    if any(item is None for item in items):
-        raise SweepError([f"{label}: empty item in the list {text!r}"])
     if len(set(map(format_value, items))) != len(items):
         raise SweepError([f"{label}: the list {text!r} repeats a value"])
     return tuple(items)
@@ -173,8 +174,14 @@ def member_overrides(params: dict[str, Any]) -> list[str]:
 _UNSAFE = re.compile(r"[^A-Za-z0-9._=+\-]")
 
 
+_COMPACT = str.maketrans({"{": None, "}": None, "[": None, "]": None, '"': None, ":": "-", ",": "_"})
+
+
 def _folder_name(params: dict[str, Any]) -> str:
-    name = "__".join(f"{k}={format_value(v)}" for k, v in params.items())
+    """``key=value`` pairs joined by ``__``; lists and mappings compacted (``[1,2]`` -> ``1_2``,
+    ``{"model":"sps"}`` -> ``model-sps``); other unsafe characters become ``_``."""
+    name = "__".join(f"{k}={format_value(v).translate(_COMPACT) if not isinstance(v, str) else v}"
+                     for k, v in params.items())
     return _UNSAFE.sub("_", name)
 
 
