@@ -179,6 +179,14 @@ def test_a_changed_case_is_not_taken_as_complete(sweep_dir, tmp_path):
     assert name == "ppe.alpha=0" and not outcome.skipped and abs(outcome.summary["t_end"] - 0.02) < 1e-12
 
 
+def test_a_member_that_raises_is_recorded_failed(tmp_path):
+    from ispher.sweep.runner import run_member
+
+    summary = run_member("particles: {spacing: -1}\n", str(tmp_path / "m"))
+    assert summary["status"] == "failed" and summary["reason"].startswith("CaseError: ")
+    assert json.loads((tmp_path / "m" / "summary.json").read_text())["status"] == "failed"
+
+
 def test_progress_counts_done_running_failed():
     from ispher.sweep.runner import MemberOutcome
 

@@ -10,7 +10,8 @@ others go on.
 Backends: :class:`LocalPool` (``concurrent.futures.ProcessPoolExecutor``, spawned
 workers, one numba thread each) and :class:`DaskCluster` (``dask.distributed``, the
 optional extra ``ispher[cluster]``). Both take ``(name, case_text, out_dir)`` tasks and
-yield ``(name, MemberOutcome)`` as members finish.
+yield ``(name, summary dict)`` as members finish; used as context managers they keep
+their workers (or the cluster connection) between runs.
 """
 from __future__ import annotations
 
@@ -203,7 +204,10 @@ class LocalPool:
 
 class DaskCluster:
     """Members on a ``dask.distributed`` scheduler at ``address`` (``tcp://host:port``), or on a
-    given ``Client``. Each member is one task; a worker that dies fails only its member."""
+    given ``Client``. Each member is one task; a worker that dies fails only its member.
+
+    The workers write each member's folder themselves, so they must see the sweep
+    directory under the same path (a shared file system) and have ispher installed."""
 
     def __init__(self, address: str | None = None, *, client=None):
         try:
