@@ -62,6 +62,19 @@ def test_simple_shear_has_the_smagorinsky_eddy_viscosity():
     assert np.max(np.abs(accel(x, u, volume, offsets, indices))) < 1e-9
 
 
+def test_stress_divergence_is_exact_for_uniform_and_linear_stress_even_at_the_edges():
+    x, volume, offsets, indices = lattice()
+    n = len(x)
+    factors = corrected_kernel_factors(x, volume, n, offsets, indices, H, kernel_norm(H))
+    uniform = np.tile([2.0, -1.0, 0.5], (n, 1))
+    acc = sps_stress_divergence(x, volume, factors, uniform, n, n, offsets, indices, H, kernel_norm(H))
+    assert np.max(np.abs(acc)) < 1e-9
+    # T_xx = 3 x, T_yy = -2 y, T_xy = 5 y: div T = (3 + 5, 0 - 2)
+    linear = np.c_[3.0 * x[:, 0], -2.0 * x[:, 1], 5.0 * x[:, 1]]
+    acc = sps_stress_divergence(x, volume, factors, linear, n, n, offsets, indices, H, kernel_norm(H))
+    assert np.allclose(acc, [8.0, -2.0], atol=1e-9)
+
+
 def test_parabolic_profile_gets_the_stress_divergence():
     """u = (a y^2, 0) for y > 0: S_xy = a y, nu_T = (C_s X)^2 2 a y, T_xy = 2 nu_T S_xy = 4 (C_s X)^2 a^2 y^2,
     so (div T)_x = dT_xy/dy = 8 (C_s X)^2 a^2 y and (div T)_y = 0."""
