@@ -75,7 +75,9 @@ def run(case_file, out_dir, overrides, checkpoint_every, resume_dir, quiet):
     if not quiet:
         start = f"resuming at t = {sim.t:.4f} s; " if sim.resumed_from is not None else ""
         click.echo(f"ispher {__version__}: {case.name}: {start}{P.n_fluid} fluid, {P.n_wall} wall, "
-                   f"{P.n - P.n_centre} dummy particles; alpha = {case.ppe.alpha}; output in {out_dir}", err=True)
+                   f"{P.n - P.n_centre} dummy particles; alpha = {case.ppe.alpha}"
+                   + ("" if case.ppe.alpha_source == "ppe.alpha" else f" ({case.ppe.alpha_source})")
+                   + f"; output in {out_dir}", err=True)
     result = sim.run()
     s = result.summary
     if result.status != "ok":

@@ -40,6 +40,16 @@ def test_no_sign_change_minimises_the_absolute_error():
     assert abs(min(calls, key=lambda a: abs(1.5 - 4 * (a - 0.3) ** 2 - 2.0)) - 0.3) < 2e-3
 
 
+def test_interior_sign_change_switches_to_root_finding():
+    # both ends overshoot the target; the response dips below it in the middle (as alpha does on a dam break)
+    response = lambda a: 3000.0 - 9000.0 * a * (1.0 - a)  # noqa: E731; crosses 1576.9 at a = 0.215, 0.785
+    evaluate, calls = counted(lambda a: response(a) - 1576.9)
+    method, converged, _ = bracketing_search(evaluate, 0.0, 1.0, signed=True, tol=5.0, xtol=1e-4, max_runs=20)
+    assert method == "brent_bounded_min+brent_root" and converged
+    best = min(calls, key=lambda a: abs(response(a) - 1576.9))
+    assert abs(response(best) - 1576.9) <= 5.0
+
+
 def test_rms_target_minimises():
     evaluate, calls = counted(lambda a: abs(a - 0.62) * 10)
     method, converged, _ = bracketing_search(evaluate, 0.0, 1.0, signed=False, tol=0.0, xtol=1e-3, max_runs=40)

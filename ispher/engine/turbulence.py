@@ -35,16 +35,12 @@ SINGULAR = 1e-6
 
 
 @jit
-def corrected_weight(x, volume, factors, a, b, h, norm):
-    """``V_b L_a grad_a W_ab`` as (wx, wy); (0, 0) outside the support or for a == b."""
+def _pair(x, a, b, h):
+    """``(dx, dy, r)`` of ``r_ab`` and whether b is inside a's kernel support (and not a)."""
     dx = x[a, 0] - x[b, 0]
     dy = x[a, 1] - x[b, 1]
     r = np.sqrt(dx * dx + dy * dy)
-    if r <= 0.0 or r >= 2.0 * h:
-        return 0.0, 0.0
-    f = volume[b] * dwdr_cubic(r, h, norm) / r
-    return (f * (factors[a, 0, 0] * dx + factors[a, 0, 1] * dy),
-            f * (factors[a, 1, 0] * dx + factors[a, 1, 1] * dy))
+    return dx, dy, r, 0.0 < r < 2.0 * h
 
 
 @jit_parallel
@@ -61,21 +57,17 @@ def corrected_kernel_factors(x, volume, n_centre, offsets, indices, h, norm):
         b11 = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
-            if b >= n_centre:
+            dx, dy, r, inside = _pair(x, a, b, h)
+            if b >= n_centre or not inside:
                 continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
-            if r <= 0.0 or r >= 2.0 * h:
-                continue
-            f = volume[b] * dwdr_cubic(r, h, norm) / r  # grad_a W = f / V_b * r_ab
+            f = volume[b] * dwdr_cubic(r, h, norm) / r  # V_b grad_a W = f r_ab
             b00 -= dx * f * dx
             b01 -= dx * f * dy
             b10 -= dy * f * dx
             b11 -= dy * f * dy
         det = b00 * b11 - b01 * b10
         tr = b00 + b11
-        if abs(det) <= SINGULAR * tr * tr or tr == 0.0:
+        if tr == 0.0 or abs(det) <= SINGULAR * tr * tr:
             continue
         # L = B^-T
         out[a, 0, 0] = b11 / det
@@ -86,63 +78,56 @@ def corrected_kernel_factors(x, volume, n_centre, offsets, indices, h, norm):
 
 
 @jit_parallel
+def corrected_gradient(x, volume, factors, field, n_out, n_centre, offsets, indices, h, norm):
+    """``grad f_a = sum_b V_b (f_b - f_a) L_a grad_a W_ab`` of an (n, m) field at the first
+    ``n_out`` particles, over the centres ``b < n_centre``: (n_out, m, 2), ``[a, i, j] = df_i/dx_j``."""
+    m = field.shape[1]
+    out = np.zeros((n_out, m, 2))
+    for a in prange(n_out):
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            dx, dy, r, inside = _pair(x, a, b, h)
+            if b >= n_centre or not inside:
+                continue
+            f = volume[b] * dwdr_cubic(r, h, norm) / r
+            wx = f * (factors[a, 0, 0] * dx + factors[a, 0, 1] * dy)
+            wy = f * (factors[a, 1, 0] * dx + factors[a, 1, 1] * dy)
+            for i in range(m):
+                df = field[b, i] - field[a, i]
+                out[a, i, 0] += df * wx
+                out[a, i, 1] += df * wy
+    return out
+
+
+@jit
 def sps_eddy_viscosity(x, u, volume, factors, n_centre, offsets, indices, h, norm, cs_x2):
     """Strain rate and eddy viscosity of every centre (thesis eq. 3.30-3.33).
 
-    Returns ``(strain, nu_t)``: ``strain[a] = (S_xx, S_yy, S_xy)`` from the corrected
-    velocity gradient, ``nu_t[a] = cs_x2 |S|``, ``|S| = sqrt(2 S_ij S_ij)``,
-    ``cs_x2 = (C_s X)^2``.
+    Returns ``(strain, nu_t)``: ``strain[a] = (S_xx, S_yy, S_xy)`` (3.32) from the
+    corrected velocity gradient (3.33), ``nu_t[a] = cs_x2 |S|`` (3.30),
+    ``|S| = sqrt(2 S_ij S_ij)`` (3.31), ``cs_x2 = (C_s X)^2``.
     """
-    strain = np.zeros((n_centre, 3))
-    nu_t = np.zeros(n_centre)
-    for a in prange(n_centre):
-        g00 = 0.0  # du/dx
-        g01 = 0.0  # du/dy
-        g10 = 0.0  # dv/dx
-        g11 = 0.0  # dv/dy
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if b >= n_centre:
-                continue
-            wx, wy = corrected_weight(x, volume, factors, a, b, h, norm)
-            du = u[b, 0] - u[a, 0]
-            dv = u[b, 1] - u[a, 1]
-            g00 += du * wx
-            g01 += du * wy
-            g10 += dv * wx
-            g11 += dv * wy
-        sxy = 0.5 * (g01 + g10)
-        strain[a, 0] = g00
-        strain[a, 1] = g11
-        strain[a, 2] = sxy
-        nu_t[a] = cs_x2 * np.sqrt(2.0 * (g00 * g00 + g11 * g11 + 2.0 * sxy * sxy))
+    g = corrected_gradient(x, volume, factors, u, n_centre, n_centre, offsets, indices, h, norm)
+    strain = np.empty((n_centre, 3))
+    strain[:, 0] = g[:, 0, 0]
+    strain[:, 1] = g[:, 1, 1]
+    strain[:, 2] = 0.5 * (g[:, 0, 1] + g[:, 1, 0])
+    nu_t = cs_x2 * np.sqrt(2.0 * (strain[:, 0] ** 2 + strain[:, 1] ** 2 + 2.0 * strain[:, 2] ** 2))
     return strain, nu_t
 
 
-@jit_parallel
+@jit
 def sps_stress_divergence(x, volume, factors, stress, n_fluid, n_centre, offsets, indices, h, norm):
     """``(div T)_a`` of the fluid particles (n_fluid, 2) for ``stress[b] = (T_xx, T_yy, T_xy)``
     by the corrected difference form (zero for a uniform stress, exact for a linear one)."""
-    acc = np.zeros((n_fluid, 2))
-    for a in prange(n_fluid):
-        ax = 0.0
-        ay = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if b >= n_centre:
-                continue
-            wx, wy = corrected_weight(x, volume, factors, a, b, h, norm)
-            txx = stress[b, 0] - stress[a, 0]
-            tyy = stress[b, 1] - stress[a, 1]
-            txy = stress[b, 2] - stress[a, 2]
-            ax += txx * wx + txy * wy
-            ay += txy * wx + tyy * wy
-        acc[a, 0] = ax
-        acc[a, 1] = ay
+    g = corrected_gradient(x, volume, factors, stress, n_fluid, n_centre, offsets, indices, h, norm)
+    acc = np.empty((n_fluid, 2))
+    acc[:, 0] = g[:, 0, 0] + g[:, 2, 1]  # dT_xx/dx + dT_xy/dy
+    acc[:, 1] = g[:, 2, 0] + g[:, 1, 1]  # dT_xy/dx + dT_yy/dy
     return acc
 
 
-@jit_parallel
+@jit
 def sps_acceleration(x, u, volume, n_fluid, n_centre, offsets, indices, h, norm, cs, ci, mixing_length):
     """SPS turbulence acceleration ``div(tau / rho)`` of the fluid particles (thesis eq. 3.29-3.33).
 
@@ -153,11 +138,10 @@ def sps_acceleration(x, u, volume, n_fluid, n_centre, offsets, indices, h, norm,
     factors = corrected_kernel_factors(x, volume, n_centre, offsets, indices, h, norm)
     cs_x2 = (cs * mixing_length) ** 2
     strain, nu_t = sps_eddy_viscosity(x, u, volume, factors, n_centre, offsets, indices, h, norm, cs_x2)
+    s_mod2 = 2.0 * (strain[:, 0] ** 2 + strain[:, 1] ** 2 + 2.0 * strain[:, 2] ** 2)
+    iso = (2.0 / 3.0) * ci * mixing_length * mixing_length * s_mod2  # (2/3) k, k = C_I X^2 |S|^2
     stress = np.empty((n_centre, 3))
-    for a in prange(n_centre):
-        s_mod2 = 2.0 * (strain[a, 0] ** 2 + strain[a, 1] ** 2 + 2.0 * strain[a, 2] ** 2)
-        iso = (2.0 / 3.0) * ci * mixing_length * mixing_length * s_mod2
-        stress[a, 0] = 2.0 * nu_t[a] * strain[a, 0] - iso
-        stress[a, 1] = 2.0 * nu_t[a] * strain[a, 1] - iso
-        stress[a, 2] = 2.0 * nu_t[a] * strain[a, 2]
+    stress[:, 0] = 2.0 * nu_t * strain[:, 0] - iso
+    stress[:, 1] = 2.0 * nu_t * strain[:, 1] - iso
+    stress[:, 2] = 2.0 * nu_t * strain[:, 2]
     return sps_stress_divergence(x, volume, factors, stress, n_fluid, n_centre, offsets, indices, h, norm)

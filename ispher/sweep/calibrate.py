@@ -7,11 +7,12 @@ fewer runs: it evaluates both ends of ``--range`` (in parallel), then
 * for a peak target ``PROBE:max=VALUE``, whose signed error (computed - target) changes
   sign across the range: Brent's root finder (``scipy.optimize.brentq``: inverse
   quadratic / secant steps inside a bisection bracket);
-* when the signed error does not change sign (the response is not monotone, or the
-  target is out of reach) and for a time-series target ``PROBE:csv=PATH`` (RMS error,
-  never negative): Brent's bounded minimiser of ``|error|``
-  (``scipy.optimize.minimize_scalar(method="bounded")``, golden section with parabolic
-  steps).
+* when the signed error does not change sign between the ends (the response is not
+  monotone, or the target is out of reach) and for a time-series target
+  ``PROBE:csv=PATH`` (RMS error, never negative): Brent's bounded minimiser of
+  ``|error|`` (``scipy.optimize.minimize_scalar(method="bounded")``, golden section with
+  parabolic steps); for a peak target, as soon as two evaluated points bracket a sign
+  change it switches to the root finder inside that bracket.
 
 It stops when ``|error| <= tol``, when the bracket is narrower than ``xtol``, or after
 ``max_runs`` runs. Each evaluation is a sweep member (folder ``KEY=VALUE`` under the
@@ -217,6 +218,10 @@ def bracketing_search(evaluate: Callable[[list[float]], list[float | None]], lo:
         worst[0] = max(worst[0], abs(e))
         if abs(e) <= tol:
             raise _Stop(f"|error| <= tol = {tol:g}")
+        if signed:
+            bracket = _sign_change(cache)
+            if bracket is not None:
+                raise _Bracket(*bracket)
         return abs(e)
 
     e_lo, e_hi = run([lo, hi])
@@ -228,15 +233,32 @@ def bracketing_search(evaluate: Callable[[list[float]], list[float | None]], lo:
         return "ends", True, f"|error| <= tol = {tol:g} at an end of the range"
     method = "brent_root" if signed and e_lo * e_hi < 0 else "brent_bounded_min"
     try:
-        if method == "brent_root":
-            brentq(signed_error, lo, hi, xtol=xtol, rtol=1e-12, maxiter=max_runs)
-            return method, True, f"the bracket is narrower than xtol = {xtol:g}"
-        minimize_scalar(abs_error, bounds=(lo, hi), method="bounded",
-                        options={"xatol": xtol, "maxiter": max_runs})
-        return method, not signed, (f"the minimum of |error| is located within xtol = {xtol:g}"
-                                    + ("" if not signed else "; the target is not reached inside the range"))
+        a, b = lo, hi
+        if method == "brent_bounded_min":
+            try:
+                minimize_scalar(abs_error, bounds=(lo, hi), method="bounded",
+                                options={"xatol": xtol, "maxiter": max_runs})
+                return method, not signed, (f"the minimum of |error| is located within xtol = {xtol:g}"
+                                            + ("" if not signed else "; the target is not reached inside "
+                                               "the range"))
+            except _Bracket as found:  # an interior sign change: root-find inside it
+                method, a, b = "brent_bounded_min+brent_root", found.a, found.b
+        brentq(signed_error, a, b, xtol=xtol, rtol=1e-12, maxiter=max_runs)
+        return method, True, f"the bracket is narrower than xtol = {xtol:g}"
     except _Stop as stop:
         return method, stop.why.startswith("|error|"), stop.why
+
+
+class _Bracket(Exception):
+    def __init__(self, a: float, b: float):
+        self.a, self.b = a, b
+
+
+def _sign_change(errors: dict[float, float | None]) -> tuple[float, float] | None:
+    """The narrowest pair of neighbouring evaluated points whose signed errors differ in sign."""
+    done = sorted((x, e) for x, e in errors.items() if e is not None)
+    pairs = [(x0, x1) for (x0, e0), (x1, e1) in zip(done, done[1:]) if e0 * e1 < 0]
+    return min(pairs, key=lambda p: p[1] - p[0]) if pairs else None
 
 
 def calibrate(case_file: str | Path, *, key: str, target: str, lo: float, hi: float, out_dir: str | Path,

@@ -60,7 +60,8 @@ def sweep_rows(members: Sequence[Member], outcomes: Mapping[str, Any], probe_nam
     for m in members:
         outcome = outcomes.get(m.name)
         s = outcome.summary if outcome is not None else {}
-        row: dict[str, Any] = {"member": m.name, **m.params,
+        params = {k: "null" if v is None else v for k, v in m.params.items()}  # null is a value, not a gap
+        row: dict[str, Any] = {"member": m.name, **params,
                                "status": outcome.status if outcome is not None else "pending",
                                "reason": (outcome.reason or "") if outcome is not None else "",
                                "wall_time_s": _number(s.get("wall_time_s"))}
