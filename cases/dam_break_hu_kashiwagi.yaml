@@ -14,6 +14,8 @@ geometry:
   fluid_blocks:
     - {name: column, origin: [0.0, 0.0], size: [0.68, 0.12]}
 ppe:
+  # the thesis's calibrated value; alpha: auto with alpha_auto: {height: 0.12, length: 0.5}
+  # (H/L = 0.24, the ratio thesis 4.6 gives for this case) gives 0.0546 from the H/L fit
   alpha: 0.05
 time:
   end: 1.0

@@ -114,7 +114,9 @@ def check(case_file, overrides, schema):
         click.echo(f"ispher: invalid case\n{case_file}: {err}", err=True)
         sys.exit(EXIT_BAD_INPUT)
     click.echo(f"{case_file}: ok ({P.n_fluid} fluid, {P.n_wall} wall, {P.n - P.n_centre} dummy particles, "
-               f"h = {scene.h:.4g} m, {len(scene.probes)} probes)")
+               f"h = {scene.h:.4g} m, {len(scene.probes)} probes)"
+               + ("" if case.ppe.alpha_source == "ppe.alpha" else
+                  f"\nppe.alpha = {case.ppe.alpha} ({case.ppe.alpha_source})"))
 
 
 @main.command()

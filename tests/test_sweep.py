@@ -199,6 +199,24 @@ def test_progress_counts_done_running_failed():
     assert lines[1].startswith("sweep: 2/3 done (1 failed, 1 already complete), 1 running") and "a: FAILED: boom" in lines[1]
 
 
+def test_progress_rewrites_one_line_on_a_terminal():
+    from ispher.sweep.runner import MemberOutcome
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    stream = Terminal()
+    p = SweepProgress(2, workers=2, enabled=True, stream=stream)
+    p.start(2, 0)
+    p.member_done("a", MemberOutcome("ok", None))
+    p.member_done("b", MemberOutcome("failed", "boom"))
+    p.close()
+    text = stream.getvalue()
+    assert text.count("\n") == 1 and text.endswith("\n") and text.count("\r") == 3
+    assert "sweep: 2/2 done (1 failed), 0 running, 0 queued" in text.split("\r")[-1]
+
+
 def test_progress_is_quiet_under_ci(monkeypatch):
     monkeypatch.setenv("CI", "true")
     stream = io.StringIO()
