@@ -50,6 +50,14 @@ def test_interior_sign_change_switches_to_root_finding():
     assert abs(response(best) - 1576.9) <= 5.0
 
 
+def test_a_jump_across_the_target_is_not_reported_as_converged():
+    evaluate, calls = counted(lambda a: (800.0 if a > 0.4 else 2500.0) - 1576.9)
+    method, converged, why = bracketing_search(evaluate, 0.0, 1.0, signed=True, tol=15.0, xtol=1e-3,
+                                               max_runs=30)
+    assert method == "brent_root" and not converged and "jumps" in why
+    assert min(c for c in calls if c > 0.4) - max(c for c in calls if c <= 0.4) <= 1e-3
+
+
 def test_rms_target_minimises():
     evaluate, calls = counted(lambda a: abs(a - 0.62) * 10)
     method, converged, _ = bracketing_search(evaluate, 0.0, 1.0, signed=False, tol=0.0, xtol=1e-3, max_runs=40)

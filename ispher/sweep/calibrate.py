@@ -243,7 +243,12 @@ def bracketing_search(evaluate: Callable[[list[float]], list[float | None]], lo:
                                                "the range"))
             except _Bracket as found:  # an interior sign change: root-find inside it
                 method, a, b = "brent_bounded_min+brent_root", found.a, found.b
-        brentq(signed_error, a, b, xtol=xtol, rtol=1e-12, maxiter=max_runs)
+        root = brentq(signed_error, a, b, xtol=xtol, rtol=1e-12, maxiter=max_runs)
+        best = min(abs(e) for e in cache.values() if e is not None)
+        if best > tol > 0:  # the sign flips within xtol, but no run is near the target: a jump
+            return method, False, (f"the sign of the error flips within xtol = {xtol:g} of {root:.6g}, but "
+                                   f"no run came within tol = {tol:g} of the target: the metric jumps there "
+                                   "(a noisy or discontinuous response, e.g. a single-step pressure spike)")
         return method, True, f"the bracket is narrower than xtol = {xtol:g}"
     except _Stop as stop:
         return method, stop.why.startswith("|error|"), stop.why
