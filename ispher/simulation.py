@@ -116,7 +116,7 @@ class Simulation:
         self.probe_names = [p.name for p in case.probes]
         self.series = {"t": [], **{n: [] for n in self.probe_names}}
         self.diag_names = ["dt", "E_den", "E_div", "ppe_iterations", "ppe_residual", "n_free_surface", "v_max",
-                           "wall_crossings"]
+                           "wall_crossings", "wall_contacts"]
         self.diag = {k: [] for k in self.diag_names}
         self.output_s = 0.0
         self.probe_s = 0.0
@@ -134,7 +134,8 @@ class Simulation:
 
         save_checkpoint(self.out_dir / CHECKPOINT_NAME, particles=self.particles,
                         clock={"t": self.t, "dt": self.dt, "n_steps": self.n_steps, "next_output": self.next_output},
-                        stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0},
+                        stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0,
+                                       "wall_contacts": self.stepper.wall_contacts},
                         series=self.series, diag=self.diag)
 
     def _restore(self, path):
@@ -156,6 +157,7 @@ class Simulation:
         self.next_output = float(c["next_output"])
         self.stepper.crossed[...] = ck["stepper"]["crossed"]
         self.stepper.volume0[...] = ck["stepper"]["volume0"]
+        self.stepper.wall_contacts = int(ck["stepper"].get("wall_contacts", 0))
         self.series = {k: list(ck["series"][k]) for k in self.series}
         self.diag = {k: list(ck["diag"][k]) for k in self.diag}
         if self.checkpoint_every:
@@ -214,7 +216,7 @@ class Simulation:
             while self.t < case.time.end - 1e-12:
                 if self._stop_requested:
                     raise KeyboardInterrupt
-                dt = min(self.dt, case.time.end - self.t)
+                dt = self._step_to_end(self.dt, case.time.end - self.t)
                 report = self.stepper.advance(dt)
                 self.t += dt
                 self.n_steps += 1
@@ -271,6 +273,7 @@ class Simulation:
             t_end=self.t, wall_time_s=wall, probes={k: np.asarray(v) for k, v in self.series.items()},
             diagnostics=diag_max, wall_crossings=self.stepper.wall_crossings, timing=timing,
             extra={"case": case.name, "ispher_version": __version__, "guard": guard,
+                   "wall_contacts": self.stepper.wall_contacts,
                    "resumed_from": self.resumed_from,
                    "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
@@ -302,6 +305,18 @@ class Simulation:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
 
+    @staticmethod
+    def _step_to_end(dt, remaining):
+        """``dt``, or when fewer than two steps remain, equal steps that land on the end time.
+
+        A last step much shorter than the others is avoided: the density source scales as
+        ``1/dt^2``, and a sliver of a step turns a round-off density error into a pressure
+        kick (measured: a tank at rest got a 3x velocity jump from a 1e-6 s last step).
+        """
+        if remaining <= 2.0 * dt:
+            return remaining / math.ceil(remaining / dt - 1e-9)
+        return dt
+
     def _next_dt(self, dt, v_max):
         """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits."""
         limit = min(self.cfl * self.case.particles.spacing / v_max if v_max > 0 else math.inf, self.dt_viscous)
@@ -320,7 +335,7 @@ class Simulation:
 
     def _record_diag(self, diag_csv, dt, r):
         row = [dt, r.E_den, r.E_div, r.ppe_iterations, r.ppe_residual, r.n_free_surface, r.v_max,
-               self.stepper.wall_crossings]
+               self.stepper.wall_crossings, r.wall_contacts]
         for k, v in zip(self.diag_names, row):
             self.diag[k].append(v)
         if diag_csv is not None:

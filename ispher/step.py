@@ -93,6 +93,7 @@ class StepReport:
     E_div: float
     v_max: float
     new_crossings: int
+    wall_contacts: int = 0
 
 
 @dataclass
@@ -208,8 +209,11 @@ class ISPHStep:
         self.skin = self.SKIN * scene.spacing
         self.cutoff = 2.0 * self.h + self.skin
         self.stop_on_ppe_failure = case.ppe.on_failure == "stop"
+        self.contact_distance = case.boundaries.contact_distance * scene.spacing
+        self.wall_contacts = 0
         self.solver = PPESolver(tol=case.ppe.tol, max_iter=case.ppe.max_iter,
-                                preconditioner=case.ppe.preconditioner)
+                                preconditioner=case.ppe.preconditioner, reuse_steps=case.ppe.amg_reuse_steps,
+                                rebuild_ratio=case.ppe.amg_rebuild_ratio)
         self.timer = PhaseTimer()
         for name, value, allowed in (("GRADIENT", self.GRADIENT, ("renormalised", "symmetric")),
                                      ("FREE_SURFACE", self.FREE_SURFACE, ("ghost", "dirichlet")),
@@ -233,6 +237,7 @@ class ISPHStep:
         self._nlist = None
         self._rebuilds = 0
         self.last_solve = None
+        self.last_system = None
 
     # -- neighbour list ---------------------------------------------------
     def _list_for(self, x):
@@ -325,38 +330,40 @@ class ISPHStep:
         dirichlet = sf["dirichlet"].copy()
         passes = self.SURFACE_CLAMP_PASSES if self.FREE_SURFACE == "ghost" else 0
         for attempt in range(passes + 1):
-            unknown = np.flatnonzero(~dirichlet & ~skip[:nc])
-            row_of = np.full(nc, -1, np.int64)
-            row_of[unknown] = np.arange(unknown.size)
-            rhs = -self.volume0[:nc][unknown] * source[unknown]
+            # one row per centre (a fixed layout, so the multigrid hierarchy can be reused);
+            # Dirichlet and dry rows are identity rows with a zero right-hand side
+            active = ~dirichlet & ~skip[:nc]
+            row_of = np.where(active, np.arange(nc), -1)
+            rhs = np.where(active, -self.volume0[:nc] * source, 0.0)
             indptr, cols, vals, anchor = assemble_ppe_matrix(
                 x=x_star, volume=self.volume0, n_centre=nc, offsets=offsets, indices=indices, row_of=row_of,
-                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip)
+                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip, full=True)
             pinned = unanchored_rows(indptr, cols, anchor)
             if pinned.size:
                 pin_rows(indptr, cols, vals, rhs, pinned)
-            A = sp.csr_matrix((vals, cols, indptr.astype(np.int32)), shape=(unknown.size, unknown.size))
+            A = sp.csr_matrix((vals, cols, indptr.astype(np.int32)), shape=(nc, nc))
             t0 = self.timer.add("ppe_assembly", t0)
-            res = self.solver(A, rhs, x0=P.p[unknown])
+            res = self.solver(A, rhs, x0=np.where(active, P.p[:nc], 0.0), same_step=attempt > 0)
             self.timer.seconds["amg_setup"] += res.setup_s
             self.timer.seconds["cg_solve"] += res.solve_s
             t0 = time.perf_counter()
             if attempt == passes:
                 break
             # a free surface cannot pull: surface particles with P < 0 become Dirichlet, solve again
-            neg = unknown[(res.p < 0.0) & surface[unknown]]
+            neg = np.flatnonzero((res.p < 0.0) & surface[:nc] & active)
             if neg.size == 0:
                 break
             dirichlet[neg] = True
         self.last_solve = res
+        self.last_system = (A, rhs)  # the final PPE of the step (benchmarks re-solve it fresh)
         if not res.converged and self.stop_on_ppe_failure:
             raise SimulationFailed(
                 "ppe_not_converged",
                 f"the PPE solve did not converge: {res.iterations} iterations, relative residual "
-                f"{res.residual:.3e} > ppe.tol = {self.solver.tol:g} ({unknown.size} unknowns, dt = {dt:.3e} s). "
+                f"{res.residual:.3e} > ppe.tol = {self.solver.tol:g} ({int(active.sum())} unknowns, dt = {dt:.3e} s). "
                 "Try a smaller time.cfl, a larger ppe.max_iter, or another ppe.preconditioner.")
         p_new = np.zeros(n)
-        p_new[unknown] = res.p
+        p_new[:nc] = np.where(active, res.p, 0.0)
         self._dummy_pressure(p_new, x)
 
         # 4. correction at r*, 5. move
@@ -373,6 +380,14 @@ class ISPHStep:
             x_new[:nf] += self._shift(x_new, u_new, dt, offsets, indices, sf, surface[:nf])
             offsets, indices = self._list_for(x_new)
             self.timer.add("operators", t0)
+
+        n_contact = 0
+        if self.contact_distance > 0.0:
+            hit = ops.wall_contact(x_new, u_new, nf, offsets, indices, P.wall_of, P.wall_normal,
+                                   0.5 * self.scene.wall_spacing, self.contact_distance)
+            n_contact = int(hit.sum())
+            if n_contact:
+                offsets, indices = self._list_for(x_new)
 
         # after-correction diagnostics at r^{t+1} (thesis eq. 4.2, 5.2, 5.3)
         t0 = time.perf_counter()
@@ -395,9 +410,10 @@ class ISPHStep:
         P.p[:] = p_new
         P.rho[:nc] = rho_new
         P.free_surface[:nc] = surface
+        self.wall_contacts += n_contact
         v_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])))) if nf else 0.0
-        return StepReport(res.iterations, res.residual, res.converged, int(unknown.size),
-                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross)
+        return StepReport(res.iterations, res.residual, res.converged, int(active.sum()),
+                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross, n_contact)
 
     # -- pieces of the step -----------------------------------------------
     def _surface_model(self, x, offsets, indices, surface):

@@ -66,3 +66,25 @@ def test_probe_interpolates_between_the_two_nearest_wall_particles(make_tank):
     assert np.isclose(pr.weight.sum(), 1.0) and len(pr.wall_index) == 2
     assert (P.kind[pr.wall_index] == WALL).all()
     assert np.linalg.norm(P.x[pr.wall_index] - np.array([0.2, 0.0]), axis=1).max() < 0.02
+
+
+def test_wall_contact_puts_particles_back_at_the_contact_distance(make_tank):
+    """A particle pushed into the floor is put back at the contact distance and loses its
+    velocity into the wall; particles farther away are untouched."""
+    case = make_tank(d0=0.02, width=0.2, depth=0.1)
+    P, scene = build(case)
+    nf = P.n_fluid
+    x, u = P.x.copy(), np.zeros_like(P.x)
+    bottom = np.flatnonzero(np.isclose(x[:nf, 1], 0.01))  # first row, half a spacing above the floor
+    a, b = bottom[len(bottom) // 2], bottom[len(bottom) // 2 + 1]
+    x[a, 1] = -0.004      # behind the floor line (y = 0)
+    u[a] = [0.3, -1.0]    # moving into the floor
+    u[b] = [0.3, -1.0]    # same velocity but at its lattice place: not touched
+    offsets, indices = build_neighbour_list(x, P.n_centre, 2.0 * scene.h + 0.3 * scene.spacing)
+    before = x.copy()
+    hit = ops.wall_contact(x, u, nf, offsets, indices, P.wall_of, P.wall_normal,
+                           0.5 * scene.wall_spacing, 0.25 * scene.spacing)
+    assert hit[a] == 1 and hit.sum() == 1
+    assert np.isclose(x[a, 1], 0.25 * scene.spacing) and np.isclose(x[a, 0], before[a, 0])
+    assert np.allclose(u[a], [0.3, 0.0])  # the tangential velocity is kept
+    assert np.allclose(u[b], [0.3, -1.0]) and np.allclose(np.delete(x, a, 0), np.delete(before, a, 0))

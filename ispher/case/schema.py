@@ -186,6 +186,11 @@ class Boundaries(_Model):
         "auto", "Layers of dummy particles behind the wall particle layer; 'auto' uses "
         "enough layers to cover the kernel support 2h.", allowed="1..10 or 'auto'")
     no_slip: bool = _field(True, "No-slip (true) or free-slip (false) walls.")
+    contact_distance: Real = _field(
+        0.25, "Wall contact: a fluid particle that ends a step closer than this to a wall "
+        "line (in D0) is put back at this distance and loses its velocity into the wall; "
+        "each such correction is counted (summary.json wall_contacts). 0 switches it off. "
+        "Not in the thesis: see docs/method.md.", ge=0.0, le=0.5)
 
 
 class Physics(_Model):
@@ -209,6 +214,14 @@ class PPE(_Model):
     preconditioner: Literal["ruge_stuben", "smoothed_aggregation", "none"] = _field(
         "ruge_stuben", "Preconditioner of the conjugate-gradient solve: pyamg algebraic "
         "multigrid (Ruge-Stuben or smoothed aggregation) or none.")
+    amg_reuse_steps: Integer = _field(
+        10, "The multigrid hierarchy is set up afresh every this many time steps and reused "
+        "(with the current matrix on its finest level) in between; 1 = a fresh set-up every "
+        "step. See docs/performance.md for its measured effect on time and on the probes.",
+        ge=1, le=1000)
+    amg_rebuild_ratio: Real = _field(
+        2.0, "A reused hierarchy is rebuilt early when a solve needs more than this many "
+        "times the iterations of the solve after its set-up.", ge=1.0, le=100.0)
     density_source: Literal["compression", "full"] = _field(
         "compression", "Density term of the source: 'compression' lets only rho* > rho0 "
         "enter it (free-surface deficits do not pull particles together); 'full' is the "

@@ -173,6 +173,49 @@ def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_
 
 
 @jit_parallel
+def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, line_offset, min_distance):
+    """Put fluid particles closer than ``min_distance`` to a wall line back at that distance.
+
+    The wall line lies ``line_offset`` (half the wall spacing) in front of the wall
+    particles; the distance is measured along the normal of the nearest boundary
+    particle's wall particle (as :func:`nearest_boundary_side`). A corrected particle
+    also loses its velocity component into the wall (fixed walls). Returns a flag per
+    fluid particle (1 = corrected). Not a physical model: a last-resort contact that
+    keeps a particle which the pressure did not stop from tunnelling through the dummy
+    layers (a pure divergence-free source, alpha = 0, has nothing that restores positions).
+    """
+    hit = np.zeros(n_fluid, np.int8)
+    for a in prange(n_fluid):
+        best = np.inf
+        wbest = -1
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            if b < n_fluid:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            d2 = dx * dx + dy * dy
+            if d2 < best:
+                best = d2
+                wbest = wall_of[b - n_fluid]
+        if wbest < 0:
+            continue
+        w = wbest - n_fluid
+        nx = wall_normal[w, 0]
+        ny = wall_normal[w, 1]
+        dist = (x[a, 0] - x[wbest, 0]) * nx + (x[a, 1] - x[wbest, 1]) * ny - line_offset
+        if dist < min_distance:
+            x[a, 0] += (min_distance - dist) * nx
+            x[a, 1] += (min_distance - dist) * ny
+            un = u[a, 0] * nx + u[a, 1] * ny
+            if un < 0.0:
+                u[a, 0] -= un * nx
+                u[a, 1] -= un * ny
+            hit[a] = 1
+    return hit
+
+
+@jit_parallel
 def velocity_divergence_wet(x, u, rho, mass, skip, n_centre, offsets, indices, h, norm):
     """``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` over the neighbours not skipped."""
     div_u = np.empty(n_centre)

@@ -32,12 +32,14 @@ from ..engine.kernel import dwdr_cubic
 
 
 @jit_parallel
-def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip):
-    n_rows = 0
-    for a in range(n_centre):
-        if row_of[a] >= 0:
-            n_rows += 1
-    counts = np.zeros(n_rows, np.int64)
+def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip, full):
+    n_rows = n_centre
+    if not full:
+        n_rows = 0
+        for a in range(n_centre):
+            if row_of[a] >= 0:
+                n_rows += 1
+    counts = np.ones(n_rows, np.int64)
     for a in prange(n_centre):
         ra = row_of[a]
         if ra < 0:
@@ -56,7 +58,7 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip):
 
 
 @jit_parallel
-def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip):
+def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip, full):
     nnz = indptr[indptr.shape[0] - 1]
     cols = np.empty(nnz, np.int32)
     vals = np.empty(nnz)
@@ -65,6 +67,10 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
     for a in prange(n_centre):
         ra = row_of[a]
         if ra < 0:
+            if full:  # an identity row keeps the layout fixed (P = 0, right-hand side 0)
+                cols[indptr[a]] = a
+                vals[indptr[a]] = 1.0
+                anchor[a] = 1.0
             continue
         start = indptr[ra]
         k = start + 1
@@ -111,23 +117,29 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
 
 
 def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, extra_diag=None,
-                        skip=None):
+                        skip=None, full=False):
     """CSR arrays ``(indptr, cols, vals)`` of M and the Dirichlet weight of each row.
 
     ``row_of[a]`` is the unknown index of centre ``a`` (rows numbered in centre
     order), or -1 for a Dirichlet (free-surface) particle. ``extra_diag`` (per centre,
     default 0): free-surface ghost weight added to the diagonal; ``skip`` (per particle,
     default none): neighbours left out of the Laplacian.
+
+    ``full=True``: one row per centre whatever its role (``row_of[a]`` must then be ``a``
+    or -1); the rows of Dirichlet and skipped centres are identity rows (with a zero
+    right-hand side their solution is P = 0, and they decouple from the rest because no
+    other row has them as a column). The matrix keeps its size and layout from step to
+    step, so a multigrid hierarchy built for one step preconditions the next ones.
     """
     if skip is None:
         skip = np.zeros(x.shape[0], np.bool_)
     if extra_diag is None:
         extra_diag = np.zeros(n_centre)
-    counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h, skip)
+    counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h, skip, full)
     indptr = np.zeros(counts.shape[0] + 1, np.int64)
     np.cumsum(counts, out=indptr[1:])
     cols, vals, anchor = _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr,
-                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip)
+                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip, full)
     return indptr, cols, vals, anchor
 
 

@@ -32,29 +32,22 @@ class PPEResult:
     solve_s: float
 
 
-def _preconditioner(A, kind: str):
+def build_hierarchy(A, kind: str):
+    """A pyamg multigrid hierarchy for ``A`` (None for ``kind == "none"``)."""
     if kind == "none":
         return None
     import pyamg
 
     if kind == "ruge_stuben":
-        ml = pyamg.ruge_stuben_solver(A, max_coarse=50)
-    elif kind == "smoothed_aggregation":
-        ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=50)
-    else:
-        raise ValueError(f"unknown preconditioner {kind!r}")
-    return ml.aspreconditioner(cycle="V")
+        return pyamg.ruge_stuben_solver(A, max_coarse=50)
+    if kind == "smoothed_aggregation":
+        return pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=50)
+    raise ValueError(f"unknown preconditioner {kind!r}")
 
 
-def solve_ppe(A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray | None = None, *, tol: float = 1e-8,
-              max_iter: int = 500, preconditioner: str = "ruge_stuben") -> PPEResult:
-    """Solve ``A p = b`` by preconditioned CG, warm-started from ``x0``."""
+def pcg(A, b, x0, M, tol, max_iter):
+    """Preconditioned CG; returns ``(p, iterations, true relative residual, converged)``."""
     bnorm = float(np.linalg.norm(b))
-    if A.shape[0] == 0 or bnorm == 0.0:
-        return PPEResult(np.zeros(A.shape[0]), 0, 0.0, True, 0.0, 0.0)
-    t0 = time.perf_counter()
-    M = _preconditioner(A, preconditioner)
-    t1 = time.perf_counter()
     iters = 0
 
     def count(_):
@@ -62,19 +55,89 @@ def solve_ppe(A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray | None = None, *, 
         iters += 1
 
     p, info = spla.cg(A, b, x0=x0, rtol=tol, atol=0.0, maxiter=max_iter, M=M, callback=count)
-    t2 = time.perf_counter()
     residual = float(np.linalg.norm(b - A @ p)) / bnorm
     converged = bool(info == 0 and np.isfinite(residual) and residual <= 10.0 * tol)
-    return PPEResult(p, iters, residual, converged, t1 - t0, t2 - t1)
+    return p, iters, residual, converged
+
+
+def solve_ppe(A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray | None = None, *, tol: float = 1e-8,
+              max_iter: int = 500, preconditioner: str = "ruge_stuben") -> PPEResult:
+    """Solve ``A p = b`` by CG preconditioned with a fresh hierarchy, warm-started from ``x0``."""
+    if A.shape[0] == 0 or not np.any(b):
+        return PPEResult(np.zeros(A.shape[0]), 0, 0.0, True, 0.0, 0.0)
+    t0 = time.perf_counter()
+    ml = build_hierarchy(A, preconditioner)
+    M = ml.aspreconditioner(cycle="V") if ml is not None else None
+    t1 = time.perf_counter()
+    p, iters, residual, converged = pcg(A, b, x0, M, tol, max_iter)
+    return PPEResult(p, iters, residual, converged, t1 - t0, time.perf_counter() - t1)
 
 
 class PPESolver:
-    """Holds the solver settings of a run; one call per time step."""
+    """The solver policy of a run: tolerance, preconditioner and the reuse of its hierarchy.
 
-    def __init__(self, *, tol: float, max_iter: int, preconditioner: str):
+    The multigrid hierarchy (the costly set-up) is rebuilt every ``reuse_steps`` time
+    steps; in between, the finest level's matrix is replaced by the current one and the
+    coarse levels (interpolation, coarse operators) are kept, so the V-cycle is a
+    symmetric preconditioner close to the current matrix's. It is rebuilt early when a
+    solve needs more than ``rebuild_ratio`` times the iterations of the solve after the
+    last set-up, when the matrix changes size, and, before a failure is reported, when a
+    solve with a reused hierarchy misses the tolerance. Re-solves within a step
+    (``same_step=True``) always reuse. ``reuse_steps = 1`` is a fresh set-up every step.
+    """
+
+    def __init__(self, *, tol: float, max_iter: int, preconditioner: str, reuse_steps: int = 1,
+                 rebuild_ratio: float = 2.0):
         self.tol = tol
         self.max_iter = max_iter
         self.preconditioner = preconditioner
+        self.reuse_steps = int(reuse_steps)
+        self.rebuild_ratio = float(rebuild_ratio)
+        self._ml = None
+        self._age = 0
+        self._base_iters = 0
+        self._last_iters = 0
+        self.setups = 0
 
-    def __call__(self, A, b, x0=None) -> PPEResult:
-        return solve_ppe(A, b, x0, tol=self.tol, max_iter=self.max_iter, preconditioner=self.preconditioner)
+    def _needs_setup(self, A, same_step):
+        if self._ml is None or self._ml.levels[0].A.shape != A.shape:
+            return True
+        if same_step:
+            return False
+        return (self._age >= self.reuse_steps
+                or self._last_iters > self.rebuild_ratio * max(self._base_iters, 1) + 1)
+
+    def __call__(self, A, b, x0=None, *, same_step: bool = False) -> PPEResult:
+        if self.preconditioner == "none" or self.reuse_steps <= 1:
+            return solve_ppe(A, b, x0, tol=self.tol, max_iter=self.max_iter, preconditioner=self.preconditioner)
+        if A.shape[0] == 0 or not np.any(b):
+            return PPEResult(np.zeros(A.shape[0]), 0, 0.0, True, 0.0, 0.0)
+        if not same_step:
+            self._age += 1
+        t0 = time.perf_counter()
+        fresh = self._needs_setup(A, same_step)
+        if fresh:
+            self._setup(A)
+        else:
+            self._ml.levels[0].A = A
+        t1 = time.perf_counter()
+        p, iters, residual, converged = pcg(A, b, x0, self._M, self.tol, self.max_iter)
+        t2 = time.perf_counter()
+        setup_s, solve_s = t1 - t0, t2 - t1
+        if not converged and not fresh:
+            self._setup(A)  # a stale hierarchy is never the reason a run stops
+            t3 = time.perf_counter()
+            p, iters, residual, converged = pcg(A, b, x0, self._M, self.tol, self.max_iter)
+            setup_s += t3 - t2
+            solve_s += time.perf_counter() - t3
+            fresh = True
+        if fresh:
+            self._base_iters = iters
+        self._last_iters = iters
+        return PPEResult(p, iters, residual, converged, setup_s, solve_s)
+
+    def _setup(self, A):
+        self._ml = build_hierarchy(A, self.preconditioner)
+        self._M = self._ml.aspreconditioner(cycle="V")
+        self._age = 0
+        self.setups += 1
