@@ -24,3 +24,6 @@ probes:
   # CHOSEN: the thesis shows A on the right wall near the floor without a height; a public
   # ISPH input file of this case puts it 0.01 m above the floor.
   - {name: A, position: [1.18, 0.01]}
+  # CHOSEN: the same point read as a 10 mm transducer face (the mean of the wall particles
+  # within 5 mm); the sensor size is not given in the thesis. Reported beside A, not tuned.
+  - {name: A_face, position: [1.18, 0.01], radius: 0.005}

@@ -88,3 +88,18 @@ def test_wall_contact_puts_particles_back_at_the_contact_distance(make_tank):
     assert np.isclose(x[a, 1], 0.25 * scene.spacing) and np.isclose(x[a, 0], before[a, 0])
     assert np.allclose(u[a], [0.3, 0.0])  # the tangential velocity is kept
     assert np.allclose(u[b], [0.3, -1.0]) and np.allclose(np.delete(x, a, 0), np.delete(before, a, 0))
+
+
+def test_probe_sensor_face_averages_the_wall_particles_within_its_radius(make_tank):
+    d0 = 0.01
+    case = make_tank(d0=d0, width=0.4, depth=0.2,
+                     probes=[{"name": "point", "position": [0.4, 0.05]},
+                             {"name": "face", "position": [0.4, 0.05], "radius": 0.021}])
+    P, scene = build(case)
+    point, face = scene.probes
+    assert len(point.wall_index) == 2 and np.isclose(point.weight.sum(), 1.0)
+    xs = P.x[face.wall_index]
+    # right wall particles half a spacing behind x = 0.4, within 0.021 m of y = 0.05 along the wall
+    assert np.allclose(xs[:, 0], 0.4 + 0.5 * d0)
+    assert sorted(np.round(xs[:, 1], 6)) == [0.035, 0.045, 0.055, 0.065]
+    assert np.allclose(face.weight, 0.25)

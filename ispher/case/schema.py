@@ -279,6 +279,11 @@ class Probe(_Model):
     position: Vec2 = _field(
         ..., "Point [x, y] on a wall (within 2 * particles.spacing of a wall segment).",
         unit="m")
+    radius: Real = _field(
+        0.0, "Sensor face radius: 0 interpolates the two wall particles nearest the point "
+        "(as the thesis does); a positive radius averages the wall particles within it, "
+        "weighted by a cubic spline of that radius, like a transducer of that face.",
+        unit="m", ge=0.0, le=1.0)
 
     @field_validator("name")
     @classmethod

@@ -51,6 +51,30 @@ def wall_polylines(case):
     return lines
 
 
+def probe_weights(tree, point, radius, d0, normals=None, dw=0.0):
+    """Wall-particle indices and weights of a pressure probe at ``point``.
+
+    ``radius = 0``: inverse-distance weights of the two nearest wall particles (the
+    thesis's interpolation). ``radius > 0``: a sensor face, the plain mean of the wall
+    particles within ``radius`` of the point (a transducer averages over its face; each
+    wall particle stands for one wall spacing of it), the two nearest when fewer than two
+    are that close; distances are measured on the line of
+    the wall particles (the point moved ``dw / 2`` behind the wall along its normal).
+    """
+    if radius > 0.0:
+        if normals is not None:
+            point = point - 0.5 * dw * normals[tree.query(point)[1]]
+        idx = np.asarray(tree.query_ball_point(point, radius), np.int64)
+        if idx.size >= 2:
+            return idx, np.full(idx.size, 1.0 / idx.size)
+    dist, idx = tree.query(point, k=2)
+    dist = np.maximum(dist, 1e-12)
+    w = (1.0 / dist) / np.sum(1.0 / dist)
+    if dist[0] < 1e-9 * d0:
+        w = np.array([1.0, 0.0])
+    return idx.astype(np.int64), w
+
+
 def build(case) -> tuple[Particles, Scene]:
     d0 = case.particles.spacing
     h = case.particles.smoothing_ratio * d0
@@ -92,12 +116,8 @@ def build(case) -> tuple[Particles, Scene]:
     tree = cKDTree(walls.x_wall)
     probes = []
     for pr in case.probes:
-        dist, idx = tree.query(np.asarray(pr.position, float), k=2)
-        dist = np.maximum(dist, 1e-12)
-        w = (1.0 / dist) / np.sum(1.0 / dist)
-        if dist[0] < 1e-9 * d0:
-            w = np.array([1.0, 0.0])
-        probes.append(PressureProbe(pr.name, tuple(pr.position), nf + idx.astype(np.int64), w))
+        idx, w = probe_weights(tree, np.asarray(pr.position, float), pr.radius, d0, walls.normal, dw)
+        probes.append(PressureProbe(pr.name, tuple(pr.position), nf + idx, w))
 
     lo = x.min(axis=0) - 2.0 * h
     hi = x.max(axis=0) + 2.0 * h
