@@ -12,7 +12,7 @@ set: the dry boundary particles above a free surface, which stand for air (see
 """
 import numpy as np
 
-from .jit import jit_parallel, prange
+from .jit import jit, jit_parallel, prange
 from .kernel import dwdr_cubic, w_cubic
 
 
@@ -143,6 +143,24 @@ def symmetric_pressure_gradient(x, p, mass, rho0, n_fluid, offsets, indices, h, 
     return g
 
 
+@jit
+def _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of):
+    """The wall particle of the boundary particle nearest to fluid particle ``a`` (-1: none in range)."""
+    best = np.inf
+    wbest = -1
+    for k in range(offsets[a], offsets[a + 1]):
+        b = indices[k]
+        if b < n_fluid:
+            continue
+        dx = x[a, 0] - x[b, 0]
+        dy = x[a, 1] - x[b, 1]
+        d2 = dx * dx + dy * dy
+        if d2 < best:
+            best = d2
+            wbest = wall_of[b - n_fluid]
+    return wbest
+
+
 @jit_parallel
 def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_normal):
     """Signed distance of every fluid particle from the wall line at its nearest boundary particle.
@@ -154,18 +172,7 @@ def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_
     """
     side = np.full(n_fluid, np.inf)
     for a in prange(n_fluid):
-        best = np.inf
-        wbest = -1
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if b < n_fluid:
-                continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            d2 = dx * dx + dy * dy
-            if d2 < best:
-                best = d2
-                wbest = wall_of[b - n_fluid]
+        wbest = _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of)
         if wbest >= 0:
             w = wbest - n_fluid
             side[a] = (x[a, 0] - x[wbest, 0]) * wall_normal[w, 0] + (x[a, 1] - x[wbest, 1]) * wall_normal[w, 1]
@@ -186,18 +193,7 @@ def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, line_off
     """
     hit = np.zeros(n_fluid, np.int8)
     for a in prange(n_fluid):
-        best = np.inf
-        wbest = -1
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if b < n_fluid:
-                continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            d2 = dx * dx + dy * dy
-            if d2 < best:
-                best = d2
-                wbest = wall_of[b - n_fluid]
+        wbest = _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of)
         if wbest < 0:
             continue
         w = wbest - n_fluid

@@ -31,6 +31,18 @@ from ..engine.jit import jit, jit_parallel, prange
 from ..engine.kernel import dwdr_cubic
 
 
+@jit
+def pair_coefficient(x, volume, a, b, h, norm, eta2, rho0):
+    """``k_ab = -2 V_a V_b F_ab / rho0 >= 0`` of the volume-weighted Shao-Lo Laplacian (0 outside 2h)."""
+    dx = x[a, 0] - x[b, 0]
+    dy = x[a, 1] - x[b, 1]
+    r2 = dx * dx + dy * dy
+    if r2 >= 4.0 * h * h or r2 <= 0.0:
+        return 0.0
+    r = np.sqrt(r2)
+    return -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
+
+
 @jit_parallel
 def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip, full):
     n_rows = n_centre
@@ -51,7 +63,8 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip, full):
                 continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            if dx * dx + dy * dy < support2:
+            r2 = dx * dx + dy * dy
+            if 0.0 < r2 < support2:  # the pairs pair_coefficient keeps
                 k += 1
         counts[ra] = k
     return counts
@@ -63,7 +76,6 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
     cols = np.empty(nnz, np.int32)
     vals = np.empty(nnz)
     anchor = np.zeros(indptr.shape[0] - 1)
-    support2 = 4.0 * h * h
     for a in prange(n_centre):
         ra = row_of[a]
         if ra < 0:
@@ -80,13 +92,9 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
             b = indices[j]
             if b >= n_centre or skip[b]:
                 continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r2 = dx * dx + dy * dy
-            if r2 >= support2 or r2 <= 0.0:
+            kab = pair_coefficient(x, volume, a, b, h, norm, eta2, rho0)
+            if kab == 0.0:
                 continue
-            r = np.sqrt(r2)
-            kab = -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
             diag += kab
             rb = row_of[b]
             if rb >= 0:
@@ -151,7 +159,6 @@ def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2
     ghost terms (used for the hydrostatic balance of the PPE source).
     """
     out = np.zeros(n_centre)
-    support2 = 4.0 * h * h
     for a in prange(n_centre):
         if skip[a]:
             continue
@@ -160,13 +167,7 @@ def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2
             b = indices[j]
             if b >= n_centre or skip[b]:
                 continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r2 = dx * dx + dy * dy
-            if r2 >= support2 or r2 <= 0.0:
-                continue
-            r = np.sqrt(r2)
-            acc += -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0 * (f[a] - f[b])
+            acc += pair_coefficient(x, volume, a, b, h, norm, eta2, rho0) * (f[a] - f[b])
         out[a] = acc
     return out
 
