@@ -424,3 +424,15 @@ def test_every_field_has_a_description():
             if sub is not None:
                 walk(sub)
     walk(Case)
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).resolve().parents[1] / "cases").glob("*.yaml")),
+                         ids=lambda p: p.name)
+def test_every_shipped_case_validates_and_builds(path):
+    """What `ispher check` does for each file in cases/: schema, semantics and the particle build."""
+    from ispher.case.load import load_case
+    from ispher.geometry.build import build
+
+    case = load_case(path)
+    particles, scene = build(case)
+    assert particles.n_fluid > 0 and len(scene.probes) == len(case.probes)
