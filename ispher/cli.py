@@ -75,7 +75,9 @@ def run(case_file, out_dir, overrides, checkpoint_every, resume_dir, quiet):
     if not quiet:
         start = f"resuming at t = {sim.t:.4f} s; " if sim.resumed_from is not None else ""
         click.echo(f"ispher {__version__}: {case.name}: {start}{P.n_fluid} fluid, {P.n_wall} wall, "
-                   f"{P.n - P.n_centre} dummy particles; alpha = {case.ppe.alpha}; output in {out_dir}", err=True)
+                   f"{P.n - P.n_centre} dummy particles; alpha = {case.ppe.alpha}"
+                   + ("" if case.ppe.alpha_source == "ppe.alpha" else f" ({case.ppe.alpha_source})")
+                   + f"; output in {out_dir}", err=True)
     result = sim.run()
     s = result.summary
     if result.status != "ok":
@@ -112,7 +114,110 @@ def check(case_file, overrides, schema):
         click.echo(f"ispher: invalid case\n{case_file}: {err}", err=True)
         sys.exit(EXIT_BAD_INPUT)
     click.echo(f"{case_file}: ok ({P.n_fluid} fluid, {P.n_wall} wall, {P.n - P.n_centre} dummy particles, "
-               f"h = {scene.h:.4g} m, {len(scene.probes)} probes)")
+               f"h = {scene.h:.4g} m, {len(scene.probes)} probes)"
+               + ("" if case.ppe.alpha_source == "ppe.alpha" else
+                  f"\nppe.alpha = {case.ppe.alpha} ({case.ppe.alpha_source})"))
+
+
+@main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--vary", "variations", multiple=True, required=True, metavar="KEY=SPEC",
+              help="A case key and its values (repeatable; the sweep is the product): a comma list "
+                   "--vary ppe.alpha=0,0.03,1 or a range start:stop:step (stop included) --vary ppe.alpha=0:1:0.05.")
+@click.option("--jobs", type=click.IntRange(min=1), default=None,
+              help="Worker processes (default: the number of cores).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Sweep directory (default: out/<case stem>_sweep); one folder per member.")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+              help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+@click.option("--metric", default=None, metavar="PROBE:max",
+              help="What sweep.png plots against the first varied key (default: the first probe's max).")
+@_set_option
+@click.option("--quiet", is_flag=True, help="No progress display.")
+def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, quiet):
+    """Run CASE_FILE for every combination of the --vary values; write DIR/sweep.csv and DIR/sweep.png.
+
+    Members already complete in DIR (summary.json ok, same resolved case) are skipped, so a
+    stopped sweep continues where it was. Exit 1 if any member failed.
+    """
+    from .sweep import SweepError, parse_vary
+    from .sweep.driver import run_sweep
+
+    out_dir = out_dir or Path("out") / f"{case_file.stem}_sweep"
+    try:
+        parsed = [parse_vary(v) for v in variations]
+        result = run_sweep(case_file, parsed, out_dir=out_dir, base_overrides=overrides, jobs=jobs,
+                           scheduler=scheduler, metric=metric, progress=not quiet,
+                           command="ispher " + " ".join(sys.argv[1:]))
+    except SweepError as err:
+        click.echo(f"ispher: invalid sweep\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        click.echo(f"\nispher: sweep interrupted; {out_dir}/sweep.csv lists the members finished so far. "
+                   "Run the same command again to run only the rest.", err=True)
+        sys.exit(EXIT_INTERRUPTED)
+    n = len(result.rows)
+    click.echo(f"{n} members: {n - result.n_failed} ok ({result.n_skipped} already complete), "
+               f"{result.n_failed} failed; {result.table_path}, {result.plot_path}")
+    for row in result.rows:
+        if row["status"] != "ok":
+            click.echo(f"  failed: {row['member']}: {row['reason']}", err=True)
+    if result.n_failed:
+        sys.exit(EXIT_FAILED)
+
+
+@main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--target", required=True, metavar="PROBE:max=VALUE | PROBE:csv=PATH",
+              help="What to match: a probe's peak (A:max=1576.9) or its time series (A:csv=exp.csv, "
+                   "columns t and the probe; RMS error).")
+@click.option("--key", default="ppe.alpha", show_default=True, help="The real-valued case key to calibrate.")
+@click.option("--range", "value_range", default="0:1", show_default=True, metavar="LO:HI",
+              help="Search interval of the key.")
+@click.option("--tol", type=click.FloatRange(min=0.0), default=None,
+              help="Stop when |error| <= TOL (metric units; default 1 % of a peak target, 0 for a series).")
+@click.option("--xtol", type=click.FloatRange(min=0.0, min_open=True), default=None,
+              help="Stop when the bracket is narrower than XTOL (default 0.5 % of the range).")
+@click.option("--max-runs", type=click.IntRange(min=2), default=12, show_default=True, help="At most this many runs.")
+@click.option("--jobs", type=click.IntRange(min=1), default=2, show_default=True,
+              help="Worker processes (the two ends of the range run at once).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Directory of the evaluations (default: out/<case stem>_calibrate); one folder per run.")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Run on this Dask scheduler.")
+@_set_option
+def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, out_dir, scheduler, overrides):
+    """Find the KEY value in --range whose run of CASE_FILE best matches --target (bracketing search).
+
+    Prints each evaluation (value, metric, error) and writes DIR/calibrate.csv. Exit 1 if
+    the search stopped without reaching the tolerance.
+    """
+    from .sweep import SweepError
+    from .sweep.calibrate import CalibrationFailed, calibrate as run_calibration, parse_range
+
+    out_dir = out_dir or Path("out") / f"{case_file.stem}_calibrate"
+
+    def show(ev):
+        metric = "-" if ev.metric is None else f"{ev.metric:.6g}"
+        error = f"error {ev.error:+.6g}" if ev.error is not None else f"{ev.status}: {ev.reason}"
+        click.echo(f"run {ev.index + 1}: {key} = {ev.value:.6g}  metric {metric}  {error}")
+
+    try:
+        lo, hi = parse_range(value_range)
+        result = run_calibration(case_file, key=key, target=target, lo=lo, hi=hi, out_dir=out_dir, tol=tol,
+                                 xtol=xtol, max_runs=max_runs, base_overrides=overrides, jobs=jobs,
+                                 scheduler=scheduler, on_evaluation=show, command="ispher " + " ".join(sys.argv[1:]))
+    except SweepError as err:
+        click.echo(f"ispher: invalid calibration\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except CalibrationFailed as err:
+        click.echo(f"ispher: calibration failed: {err}", err=True)
+        sys.exit(EXIT_FAILED)
+    b = result.best
+    click.echo(f"{'converged' if result.converged else 'NOT converged'} ({result.stop_reason}; "
+               f"{result.method}, {len(result.evaluations)} runs): {key} = {b.value:.6g}, metric {b.metric:.6g}, "
+               f"error {b.error:+.6g} against {result.target.describe()}; table {result.table_path}")
+    if not result.converged:
+        sys.exit(EXIT_FAILED)
 
 
 if __name__ == "__main__":
