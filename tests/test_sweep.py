@@ -240,7 +240,7 @@ def test_dask_local_cluster_gives_the_same_table_as_the_process_pool(tmp_path):
     variations = [parse_vary("ppe.alpha=0,1"), parse_vary("ppe.max_iter=500,1"),
                   parse_vary("time.cfl=0.1,0.2")]
     local = run_sweep(case, variations, out_dir=tmp_path / "pool", backend=LocalPool(2), progress=False)
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None,
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=":0",
                                   ) as cluster, distributed.Client(cluster) as client:
         on_dask = run_sweep(case, variations, out_dir=tmp_path / "dask", backend=DaskCluster(client=client),
                             progress=False)
