@@ -103,7 +103,7 @@ def test_cli_bad_sweep_exits_2_and_writes_nothing(tmp_path):
     assert not (tmp_path / "sweep").exists()
 
 
-def test_cli_sweep_runs_reports_and_skips_on_rerun(tmp_path):
+def test_cli_sweep_runs_and_reports_failed_members(tmp_path):
     case = write_case(tmp_path / "tank.yaml")
     args = [sys.executable, "-m", "ispher", "sweep", str(case), "--vary", "ppe.alpha=0,1", "--vary",
             "ppe.max_iter=1", "--jobs", "2", "--out", str(tmp_path / "sweep"), "--metric", "E_den_max"]
