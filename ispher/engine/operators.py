@@ -314,6 +314,10 @@ def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
     return sh, gs
 
 
+#: smallest eigenvalue of the gradient-correction moment matrix, as a fraction of the largest
+MIN_EIGEN_RATIO = 0.1
+
+
 @jit_parallel
 def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, indices, h, norm, t_ghost, r_ghost):
     """Kernel-gradient-corrected difference gradient (Bonet & Lok 1999) with free-surface ghosts.
@@ -326,8 +330,10 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
     of the cubic spline at h = 1.3 D0 (a square lattice at rest under pressure is unstable).
     The ghost terms fill the support missing beyond a free surface with the linear
     extrapolation of ``P_a`` to ``P = 0`` on the surface (see ``ISPHStep._surface_model``).
-    A near-singular moment matrix (isolated particles) falls back to the plain sum.
-    Returns ``grad P / rho0``.
+    An ill-conditioned moment matrix (spray: a one-sided or nearly collinear support) has
+    its small eigenvalue lifted to ``MIN_EIGEN_RATIO`` of the large one, so the correction
+    amplifies by at most 1/MIN_EIGEN_RATIO (before: any det > 1e-3 tr^2 passed, and a
+    droplet landing on the bulk was measured leaving at 22 m/s). Returns ``grad P / rho0``.
     """
     g = np.zeros((n_fluid, 2))
     for a in prange(n_fluid):
@@ -354,8 +360,17 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
             tyy -= f * dy * dy
         gx += p[a] * r_ghost[a, 0]
         gy += p[a] * r_ghost[a, 1]
+        # the moment matrix is positive semi-definite; with a one-sided or nearly collinear
+        # support (spray) its small eigenvalue would amplify the sum without bound: it is
+        # lifted to MIN_EIGEN_RATIO of the large one (no change where the support is complete)
+        half = 0.5 * (txx + tyy)
+        root = np.sqrt(max(half * half - (txx * tyy - txy * txy), 0.0))
+        lam_max = half + root
+        lift = max(MIN_EIGEN_RATIO * lam_max - (half - root), 0.0)
+        txx += lift
+        tyy += lift
         det = txx * tyy - txy * txy
-        if det > 1e-3 * (txx * txx + tyy * tyy):
+        if lam_max > 0.0 and det > 0.0:
             g[a, 0] = (tyy * gx - txy * gy) / det / rho0
             g[a, 1] = (txx * gy - txy * gx) / det / rho0
         else:
