@@ -79,14 +79,24 @@ def run(case_file, out_dir, overrides, checkpoint_every, resume_dir, quiet):
     result = sim.run()
     s = result.summary
     if result.status != "ok":
-        click.echo(f"ispher: run failed: {result.reason}\nThe last good state is the last frame of "
-                   f"{out_dir}/particles.*; {out_dir}/summary.json has status 'failed'.", err=True)
+        click.echo(f"ispher: run failed: {result.reason}\n{_saved_state(case, out_dir, s)}", err=True)
         sys.exit(EXIT_INTERRUPTED if s.get("guard") == "interrupted" else EXIT_FAILED)
     probes = ", ".join(f"{k} max {v['max']:.1f} at {v['t_at_max']:.3f} s" for k, v in s["probes"].items()
                        if v["max"] is not None)
     click.echo(f"ok: {s['n_steps']} steps to t = {s['t_end']:.4f} s in {s['wall_time_s']:.1f} s wall; "
                f"E_den_max {s['E_den_max']:.4f}; wall crossings {s['wall_crossings']}"
                + (f"; {probes}" if probes else ""))
+
+
+def _saved_state(case, out_dir, s) -> str:
+    """Where a failed run left its last good state, and how to go on from its checkpoint."""
+    text = f"{out_dir}/summary.json has status 'failed'."
+    if case.output.format != "none":
+        text = f"The last good state is the last frame of {out_dir}/particles.*; {text}"
+    if s.get("guard") != "interrupted" and s.get("checkpoint_t") is not None:
+        text += (f" {out_dir}/checkpoint.npz holds t = {s['checkpoint_t']:.4f} s: change the case with "
+                 f"--set (e.g. a smaller time.cfl) and continue with: ispher run --resume {out_dir} --set ...")
+    return text
 
 
 @main.command()

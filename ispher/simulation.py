@@ -26,6 +26,8 @@ import numpy as np
 from . import __version__
 
 CHECKPOINT_NAME = "checkpoint.npz"
+#: the dt_collapse guard fires below this fraction of time.dt_max
+DT_COLLAPSE = 1e-6
 
 
 @dataclass
@@ -125,6 +127,9 @@ class Simulation:
         self.next_checkpoint = checkpoint_every if checkpoint_every else math.inf
         self.resumed_from = None
         self._stop_requested = False
+        self._warned_crossing = False
+        self._frame_t = None  # time of the last particle frame written
+        self.checkpoint_t = None  # time of the checkpoint in out_dir, if any
         if resume:
             self._restore(self.out_dir / CHECKPOINT_NAME)
 
@@ -134,8 +139,10 @@ class Simulation:
 
         save_checkpoint(self.out_dir / CHECKPOINT_NAME, particles=self.particles,
                         clock={"t": self.t, "dt": self.dt, "n_steps": self.n_steps, "next_output": self.next_output},
-                        stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0},
+                        stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0,
+                                       **self.stepper.list_state()},
                         series=self.series, diag=self.diag)
+        self.checkpoint_t = self.t
 
     def _restore(self, path):
         from .checkpoint import load_checkpoint
@@ -156,11 +163,14 @@ class Simulation:
         self.next_output = float(c["next_output"])
         self.stepper.crossed[...] = ck["stepper"]["crossed"]
         self.stepper.volume0[...] = ck["stepper"]["volume0"]
+        if "x_ref" in ck["stepper"]:  # absent from checkpoints of earlier versions
+            self.stepper.restore_list_state(ck["stepper"])
         self.series = {k: list(ck["series"][k]) for k in self.series}
         self.diag = {k: list(ck["diag"][k]) for k in self.diag}
         if self.checkpoint_every:
             self.next_checkpoint = (math.floor(self.t / self.checkpoint_every + 1e-9) + 1) * self.checkpoint_every
         self.resumed_from = self.t
+        self.checkpoint_t = self.t
 
     # -- sampling ------------------------------------------------------------
     def probe_values(self):
@@ -176,13 +186,14 @@ class Simulation:
         t0 = time.perf_counter()
         for w in writers:
             w.write(self.t, self.particles.x, self.point_data())
+        self._frame_t = self.t
         self.output_s += time.perf_counter() - t0
 
     # -- the run -------------------------------------------------------------
     def run(self, *, on_step=()) -> RunResult:
         """Run to ``time.end``. ``on_step`` callables get ``(simulation, report)`` after every committed step."""
         from .io import ProbeCsvWriter, build_summary, make_particle_writers, write_summary, write_text_atomic
-        from .step import SimulationFailed
+        from .guards import SimulationFailed
 
         case = self.case
         wall0 = time.perf_counter()
@@ -230,10 +241,18 @@ class Simulation:
                         self.next_output += case.output.interval
                 self.stepper.maybe_resort()
                 self.dt = self._next_dt(dt, report.v_max)
-                if self.dt < 1e-6 * self.dt_max:
-                    raise SimulationFailed("dt_collapse", f"the time step collapsed to {self.dt:.3e} s "
-                                           f"(dt_max {self.dt_max:.3e} s) at t = {self.t:.4f} s: the flow "
-                                           f"velocity {report.v_max:.3g} m/s is unphysical")
+                if self.dt < DT_COLLAPSE * self.dt_max:
+                    raise SimulationFailed(
+                        "dt_collapse", f"the time step collapsed to {self.dt:.3e} s, below {DT_COLLAPSE:g} "
+                        f"time.dt_max = {DT_COLLAPSE * self.dt_max:.3e} s, with a fluid speed of "
+                        f"{report.v_max:.3g} m/s. Try a smaller time.cfl or ppe.alpha closer to 0, or set "
+                        "guards.max_speed to the fastest physical speed of the case so that the run stops "
+                        "when the flow first becomes unphysical.")
+                if report.new_crossings and not self._warned_crossing:
+                    self._warned_crossing = True
+                    print(f"ispher: warning: {report.new_crossings} fluid particles crossed a wall at "
+                          f"t = {self.t:.5f} s (guards.wall_crossing: warn; the count is summary.json "
+                          "wall_crossings)", file=sys.stderr)
                 self.progress.update(t=self.t, dt=dt, step=self.n_steps, iters=report.ppe_iterations)
                 if self.out_dir is not None and self.t >= self.next_checkpoint - 1e-12:
                     self.save_checkpoint()
@@ -249,7 +268,7 @@ class Simulation:
         finally:
             self._restore_interrupt_handler(previous_handler)
             self.progress.close()
-            if status == "failed" and guard != "interrupted" and writers:
+            if status == "failed" and guard != "interrupted" and writers and self._frame_t != self.t:
                 self.write_frame(writers)  # the last good state (the failed step was never committed)
             for w in writers:
                 w.close()
@@ -271,7 +290,7 @@ class Simulation:
             t_end=self.t, wall_time_s=wall, probes={k: np.asarray(v) for k, v in self.series.items()},
             diagnostics=diag_max, wall_crossings=self.stepper.wall_crossings, timing=timing,
             extra={"case": case.name, "ispher_version": __version__, "guard": guard,
-                   "resumed_from": self.resumed_from,
+                   "resumed_from": self.resumed_from, "checkpoint_t": self.checkpoint_t,
                    "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),

@@ -70,16 +70,9 @@ import scipy.sparse as sp
 from .engine import operators as ops
 from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
+from .guards import SimulationFailed, StateGuard
 from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
 from .ppe.solver import PPESolver
-
-
-class SimulationFailed(RuntimeError):
-    """A guard fired: the state can no longer be trusted. ``guard`` names which one."""
-
-    def __init__(self, guard: str, message: str):
-        super().__init__(message)
-        self.guard = guard
 
 
 @dataclass
@@ -208,6 +201,7 @@ class ISPHStep:
         self.skin = self.SKIN * scene.spacing
         self.cutoff = 2.0 * self.h + self.skin
         self.stop_on_ppe_failure = case.ppe.on_failure == "stop"
+        self.guard = StateGuard.from_case(case, scene)
         self.solver = PPESolver(tol=case.ppe.tol, max_iter=case.ppe.max_iter,
                                 preconditioner=case.ppe.preconditioner)
         self.timer = PhaseTimer()
@@ -248,6 +242,18 @@ class ISPHStep:
         self._rebuilds += 1
         self.timer.add("neighbours", t0)
         return self._nlist
+
+    def list_state(self) -> dict:
+        """What a checkpoint needs to rebuild the neighbour list exactly as it stands (so that a
+        resumed run sums over neighbours in the same order and repeats the uninterrupted one)."""
+        x_ref = self._x_ref if self._nlist is not None else np.zeros((0, 2))
+        return {"x_ref": x_ref, "rebuilds": self._rebuilds}
+
+    def restore_list_state(self, state) -> None:
+        x_ref = np.asarray(state["x_ref"], float)
+        self._rebuilds = int(state["rebuilds"])
+        self._nlist = build_neighbour_list(x_ref, self.P.n_centre, self.cutoff) if x_ref.size else None
+        self._x_ref = x_ref.copy() if x_ref.size else None
 
     def maybe_resort(self):
         """Sort the fluid block by cell for memory locality (call between steps)."""
@@ -367,6 +373,7 @@ class ISPHStep:
         x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
         t0 = self.timer.add("operators", t0)
 
+        self.guard.check_state(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt)
         offsets, indices = self._list_for(x_new)
         if self.shift > 0.0 or self.SHIFT_VELOCITY > 0.0:
             t0 = time.perf_counter()
@@ -382,12 +389,12 @@ class ISPHStep:
         E_den = float(np.abs(rho_new[:nf][inner] - rho0).sum() / (rho0 * n_inner)) if n_inner else 0.0
         E_div = float(np.abs(div_new[:nf][inner]).sum() / n_inner) if n_inner else 0.0
         side = ops.nearest_boundary_side(x_new, nf, nc, offsets, indices, P.wall_of, P.wall_normal)
-        behind = P.id[:nf][side < 0.0]
-        new_cross = int((~self.crossed[behind]).sum())
-        self.crossed[behind] = True
+        crossing = np.flatnonzero((side < 0.0) & ~self.crossed[P.id[:nf]])  # fluid rows, newly behind a wall
         t0 = self.timer.add("operators", t0)
 
-        self._check_state(x_new, u_new, p_new, dt)
+        self.guard.check(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt, crossing=crossing)
+        self.crossed[P.id[:nf][crossing]] = True
+        new_cross = int(crossing.size)
 
         # commit (only a state that passed the guards replaces the last good one)
         P.x[:nf] = x_new[:nf]
@@ -530,25 +537,6 @@ class ISPHStep:
             dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], vtang, nf, offsets, indices,
                                          self.hs, self.norm_s, c, cap)
         return dr
-
-    def _check_state(self, x_new, u_new, p_new, dt):
-        nf = self.P.n_fluid
-        for name, arr in (("position", x_new[:nf]), ("velocity", u_new[:nf]), ("pressure", p_new)):
-            bad = ~np.isfinite(arr)
-            if bad.any():
-                rows = np.flatnonzero(bad.reshape(len(arr), -1).any(axis=1))
-                raise SimulationFailed(
-                    "non_finite",
-                    f"{rows.size} particles have a non-finite {name} (first: particle id {int(self.P.id[rows[0]])}, "
-                    f"dt = {dt:.3e} s). Try a smaller time.cfl or ppe.alpha closer to 0.")
-        lo, hi = self.scene.domain_lo, self.scene.domain_hi
-        out = np.flatnonzero(((x_new[:nf] < lo) | (x_new[:nf] > hi)).any(axis=1))
-        if out.size:
-            raise SimulationFailed(
-                "left_domain",
-                f"{out.size} fluid particles left the domain [{lo[0]:.3g}, {hi[0]:.3g}] x [{lo[1]:.3g}, {hi[1]:.3g}] m "
-                f"(first: id {int(self.P.id[out[0]])} at {tuple(np.round(x_new[out[0]], 4))}). "
-                "Particles escaping usually means a wall was crossed: try a smaller time.cfl or more boundaries.dummy_layers.")
 
     @property
     def wall_crossings(self) -> int:

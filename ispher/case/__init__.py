@@ -11,7 +11,7 @@ resolved case (with provenance) that a run saves next to its results.
 from .errors import CaseError
 from .load import apply_overrides, case_from_dict, dump_case, load_case
 from .schema import (
-    PPE, Boundaries, Case, Fluid, FluidBlock, FreeSurface, Geometry, Output, Particles,
+    PPE, Boundaries, Case, Fluid, FluidBlock, FreeSurface, Geometry, Guards, Output, Particles,
     Physics, Probe, Tank, Time, Wall, check_semantics, describe_schema, wall_polylines,
 )
 
@@ -19,5 +19,5 @@ __all__ = [
     "CaseError", "load_case", "case_from_dict", "apply_overrides", "dump_case",
     "describe_schema", "wall_polylines", "check_semantics",
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "PPE", "FreeSurface", "Time", "Output", "Probe",
+    "Physics", "PPE", "FreeSurface", "Time", "Output", "Guards", "Probe",
 ]

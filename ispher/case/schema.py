@@ -29,7 +29,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "PPE", "FreeSurface", "Time", "Output", "Probe",
+    "Physics", "PPE", "FreeSurface", "Time", "Output", "Guards", "Probe",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
 
@@ -245,6 +245,19 @@ class Time(_Model):
         "time-step controller choose it.", unit="s", allowed="> 0 or 'auto'")
 
 
+class Guards(_Model):
+    """Checks that stop a run whose state can no longer be trusted (ispher.guards)."""
+
+    max_speed: PositiveReal | Literal["auto"] = _field(
+        "auto", "Fluid speed above which the run stops (guard 'speed_limit'): a blow-up shows in "
+        "the velocity first. 'auto' is 10 sqrt(2 g H), H the height of the walls or the "
+        "fluid, whichever is larger.", unit="m/s", allowed="> 0 or 'auto'")
+    wall_crossing: Literal["stop", "warn"] = _field(
+        "stop", "What a fluid particle found behind a wall does: stop the run (guard "
+        "'wall_crossing', status 'failed') or warn once and go on, counting the particles "
+        "that crossed (summary.json wall_crossings).")
+
+
 class Output(_Model):
     """What is written to the output directory."""
 
@@ -293,6 +306,7 @@ class Case(_Model):
                                        doc=FreeSurface.__doc__ or "")
     time: Time = _field(..., Time.__doc__ or "")
     output: Output = _field(default_factory=Output, doc=Output.__doc__ or "")
+    guards: Guards = _field(default_factory=Guards, doc=Guards.__doc__ or "")
     probes: tuple[Probe, ...] = _field((), "Point sensors sampled during the run.")
     provenance: dict[str, Any] | None = _field(
         None, "Written by ispher into the resolved case file of a run (version, git hash, "
