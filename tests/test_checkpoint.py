@@ -41,7 +41,7 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path):
     a = read_probes_csv(tmp_path / "full" / "probes.csv")
     b = read_probes_csv(tmp_path / "part" / "probes.csv")
     assert np.array_equal(a["t"], b["t"])  # no row lost or repeated
-    np.testing.assert_allclose(b["bottom"], a["bottom"], rtol=1e-6, atol=1e-6 * np.abs(a["bottom"]).max())
+    np.testing.assert_allclose(b["bottom"], a["bottom"], rtol=1e-10, atol=0)
     sa = json.loads((tmp_path / "full" / "summary.json").read_text())
     sb = json.loads((tmp_path / "part" / "summary.json").read_text())
     assert sa["n_steps"] == sb["n_steps"]
@@ -50,6 +50,36 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path):
     assert len(times) == len(set(times)) and times == sorted(times)
     assert len(times) == len([float(t.get("Value")) for t in
                               ET.parse(tmp_path / "full" / "particles.xdmf").getroot().iter("Time")])
+
+
+def _column(end):
+    """A water column collapsing in the tank: particles move, the neighbour list is rebuilt."""
+    data = tank_case(d0=0.04, end=end, geometry={"fluid_blocks": [{"origin": [0.0, 0.0], "size": [0.16, 0.32]}]},
+                     probes=[{"name": "right", "position": [0.4, 0.02]}, {"name": "bottom", "position": [0.1, 0.0]}])
+    data["output"] = {"interval": 0.02, "format": "xdmf"}
+    return case_from_dict(data, source="<test>")
+
+
+def test_resume_from_a_periodic_checkpoint_of_a_moving_flow_repeats_the_run(tmp_path):
+    """Run to t1 = 0.05 s with checkpoints every 0.02 s, resume from the one at 0.04 s to t2 = 0.09 s:
+    the probes equal those of an uninterrupted run to t2 (the rows after the checkpoint are redone)."""
+    full = Simulation(_column(0.09), out_dir=tmp_path / "full", progress=False)
+    assert full.run().status == "ok"
+    first = Simulation(_column(0.05), out_dir=tmp_path / "part", progress=False, checkpoint_every=0.02)
+    assert first.run().status == "ok"
+    resumed = Simulation(_column(0.09), out_dir=tmp_path / "part", progress=False, resume=True)
+    assert 0.04 - 1e-12 <= resumed.t < 0.05
+    assert resumed.run().status == "ok"
+    a = read_probes_csv(tmp_path / "full" / "probes.csv")
+    b = read_probes_csv(tmp_path / "part" / "probes.csv")
+    assert np.array_equal(a["t"], b["t"])
+    assert max(full.diag["v_max"]) > 0.5  # m/s: a real flow, not a tank at rest
+    for name in ("right", "bottom"):
+        np.testing.assert_allclose(b[name], a[name], rtol=1e-10, atol=0)
+    da = read_probes_csv(tmp_path / "full" / "diagnostics.csv")
+    db = read_probes_csv(tmp_path / "part" / "diagnostics.csv")
+    for name in ("t", "dt", "E_den", "E_div", "ppe_iterations", "v_max"):
+        np.testing.assert_allclose(db[name], da[name], rtol=1e-10, atol=0)
 
 
 def test_ctrl_c_writes_a_checkpoint_and_resume_finishes(tmp_path):
