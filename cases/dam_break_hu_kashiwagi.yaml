@@ -23,4 +23,10 @@ output:
 probes:
   # CHOSEN: the thesis shows A on the right wall near the floor without a height; a public
   # ISPH input file of this case puts it 0.01 m above the floor.
-  - {name: A, position: [1.18, 0.01]}
+  - name: A
+    position: [1.18, 0.01]
+    reference:   # drawn by `ispher plot DIR` (thesis 4.2: experiment of Hu & Kashiwagi, thesis ISPH)
+      points:
+        - {t: 0.348, value: 1576.9, label: experiment}
+        - {t: 0.750, value: 1192.3, label: experiment}
+        - {t: 0.347, value: 1668.2, label: thesis}

@@ -125,5 +125,21 @@ def check(case_file, overrides, schema):
                f"h = {scene.h:.4g} m, {len(scene.probes)} probes)")
 
 
+@main.command()
+@click.argument("run_dir", type=click.Path(file_okay=False, path_type=Path))
+def plot(run_dir):
+    """PNGs of RUN_DIR's probe histories (with the case's reference data) and of E_den / E_div,
+    into RUN_DIR/plots/."""
+    from .plot import PlotError, plot_run
+
+    try:
+        written = plot_run(run_dir)
+    except PlotError as err:
+        click.echo(f"ispher: cannot plot\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    for path in written:
+        click.echo(str(path))
+
+
 if __name__ == "__main__":
     main()

@@ -399,8 +399,43 @@ def _semantic_inputs(data: dict) -> dict[str, Any]:
     return out
 
 
+def _absolute_references(data: dict, base_dir: Path) -> None:
+    """Make each probe's ``reference.csv`` path absolute (relative to ``base_dir``), in place,
+    so that the resolved case a run saves elsewhere still finds the file."""
+    probes = data.get("probes")
+    for probe in probes if isinstance(probes, list) else ():
+        ref = probe.get("reference") if isinstance(probe, dict) else None
+        if isinstance(ref, dict) and isinstance(ref.get("csv"), str) and ref["csv"].strip():
+            ref["csv"] = str((base_dir / Path(ref["csv"]).expanduser()).resolve())
+
+
+def _reference_problems(case: Case) -> list[tuple[Loc, str]]:
+    """A probe's reference CSV must exist and name the columns t and value in its header."""
+    out: list[tuple[Loc, str]] = []
+    for i, probe in enumerate(case.probes):
+        if probe.reference is None or probe.reference.csv is None:
+            continue
+        loc, path = ("probes", i, "reference", "csv"), Path(probe.reference.csv)
+        try:
+            with path.open(encoding="utf-8") as fh:
+                header = [c.strip() for c in fh.readline().strip().split(",")]
+        except FileNotFoundError:
+            out.append((loc, f"= {str(path)!r}: file not found (a relative path is relative to "
+                        "the case file); give a CSV with a header row t,value"))
+            continue
+        except (OSError, UnicodeDecodeError) as exc:
+            out.append((loc, f"= {str(path)!r}: cannot read the file ({exc})"))
+            continue
+        missing = [c for c in ("t", "value") if c not in header]
+        if missing:
+            out.append((loc, f"= {str(path)!r}: the header row {','.join(header)!r} lacks the "
+                        f"column{'s' if len(missing) > 1 else ''} {' and '.join(missing)}; the first line "
+                        "must name the columns t (s) and value"))
+    return out
+
+
 def _build(data: Any, *, source: str, overrides: Sequence[str],
-           lines: dict[Loc, int] | None, problems: list[str]) -> Case:
+           lines: dict[Loc, int] | None, problems: list[str], base_dir: Path | None = None) -> Case:
     if data is None:
         data = {}
     if not isinstance(data, dict):
@@ -409,6 +444,7 @@ def _build(data: Any, *, source: str, overrides: Sequence[str],
                                     f"(name:, particles:, geometry:, time:, ...), not a {kind}"],
                         source=source)
     data, oproblems, origins = _apply(data, overrides, source)
+    _absolute_references(data, base_dir if base_dir is not None else Path.cwd())
     rep = _Reporter(source, origins, lines)
     rep.problems = list(problems) + oproblems
     case = None
@@ -419,7 +455,7 @@ def _build(data: Any, *, source: str, overrides: Sequence[str],
         sem = check_semantics(**_semantic_inputs(data))
     else:
         sem = check_semantics(geometry=case.geometry, particles=case.particles,
-                              probes=case.probes, time=case.time)
+                              probes=case.probes, time=case.time) + _reference_problems(case)
     for loc, msg in sem:
         rep.add(loc, msg)
     if rep.problems or case is None:
@@ -430,7 +466,8 @@ def _build(data: Any, *, source: str, overrides: Sequence[str],
 def case_from_dict(data: dict, *, source: str = "<dict>", overrides: Sequence[str] = ()) -> Case:
     """Validate a case given as a mapping (as parsed from YAML), after ``--set`` overrides.
 
-    ``source`` names the origin in messages. Raises ``CaseError`` with every problem.
+    ``source`` names the origin in messages; relative file paths in it are relative to
+    the current directory. Raises ``CaseError`` with every problem.
     """
     return _build(data, source=source, overrides=overrides, lines=None, problems=[])
 
@@ -443,7 +480,8 @@ def load_case(path: str | Path, overrides: Sequence[str] = ()) -> Case:
     """
     source = str(path)
     data, lines, problems = _read_yaml(Path(path), source)
-    return _build(data, source=source, overrides=overrides, lines=lines, problems=problems)
+    return _build(data, source=source, overrides=overrides, lines=lines, problems=problems,
+                  base_dir=Path(path).resolve().parent)
 
 
 # --------------------------------------------------------------------------- dump

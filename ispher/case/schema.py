@@ -267,6 +267,28 @@ class Output(_Model):
     probe_every: Integer = _field(1, "Sample the probes every N time steps.", ge=1)
 
 
+class ReferencePoint(_Model):
+    """One measured or published value of a probe, e.g. an experiment's peak."""
+
+    t: Real = _field(..., "Time of the value.", unit="s")
+    value: Real = _field(..., "The value, in the probe's unit (Pa for a pressure probe).")
+    label: str = _field("reference", "Legend label (points with the same label share a marker).",
+                        min_length=1, allowed="a non-empty name")
+
+
+class ProbeReference(_Model):
+    """Reference data drawn with a probe's history by ``ispher plot``."""
+
+    csv: str | None = _field(
+        None, "CSV file with a header row naming the columns t (s) and value (the probe's unit); "
+        "a relative path is relative to the case file. null for none.",
+        allowed="an existing file with columns t and value")
+    label: str = _field("reference", "Legend label of the csv curve.", min_length=1,
+                        allowed="a non-empty name")
+    points: tuple[ReferencePoint, ...] = _field(
+        (), "Single reference values, e.g. [{t: 0.348, value: 1576.9, label: experiment}].")
+
+
 class Probe(_Model):
     """A point sensor; its samples become a column of probes.csv."""
 
@@ -279,6 +301,9 @@ class Probe(_Model):
     position: Vec2 = _field(
         ..., "Point [x, y] on a wall (within 2 * particles.spacing of a wall segment).",
         unit="m")
+    reference: ProbeReference | None = _field(
+        None, "Reference data (a CSV time series and/or single points) that ispher plot draws "
+        "with this probe's history. null for none.")
 
     @field_validator("name")
     @classmethod
