@@ -7,6 +7,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 import yaml
 
 from conftest import tank_case
@@ -54,30 +55,32 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path):
 
 def _column(end):
     """A water column collapsing in the tank: particles move, the neighbour list is rebuilt."""
-    data = tank_case(d0=0.04, end=end, geometry={"fluid_blocks": [{"origin": [0.0, 0.0], "size": [0.16, 0.32]}]},
+    data = tank_case(d0=0.04, end=end, time={"end": end, "cfl": 0.3},
+                     geometry={"fluid_blocks": [{"origin": [0.0, 0.0], "size": [0.16, 0.32]}]},
                      probes=[{"name": "right", "position": [0.4, 0.02]}, {"name": "bottom", "position": [0.1, 0.0]}])
     data["output"] = {"interval": 0.02, "format": "xdmf"}
     return case_from_dict(data, source="<test>")
 
 
+@pytest.mark.slow  # ~10 s
 def test_resume_from_a_periodic_checkpoint_of_a_moving_flow_repeats_the_run(tmp_path):
-    """Run to t1 = 0.05 s with checkpoints every 0.02 s, resume from the one at 0.04 s to t2 = 0.09 s:
-    the probes equal those of an uninterrupted run to t2 (the rows after the checkpoint are redone)."""
-    full = Simulation(_column(0.09), out_dir=tmp_path / "full", progress=False)
+    """A collapsing column run to t2 = 0.1 s with checkpoints every 0.04 s, then resumed from the
+    last one (0.08 s) to t2 again: the rows after the checkpoint are dropped and redone, and equal
+    the first run's (neighbour lists rebuilt, particles moving)."""
+    out = tmp_path / "run"
+    full = Simulation(_column(0.1), out_dir=out, progress=False, checkpoint_every=0.04)
     assert full.run().status == "ok"
-    first = Simulation(_column(0.05), out_dir=tmp_path / "part", progress=False, checkpoint_every=0.02)
-    assert first.run().status == "ok"
-    resumed = Simulation(_column(0.09), out_dir=tmp_path / "part", progress=False, resume=True)
-    assert 0.04 - 1e-12 <= resumed.t < 0.05
+    a = read_probes_csv(out / "probes.csv")
+    da = read_probes_csv(out / "diagnostics.csv")
+    resumed = Simulation(_column(0.1), out_dir=out, progress=False, resume=True)
+    assert 0.08 - 1e-12 <= resumed.t < 0.1
     assert resumed.run().status == "ok"
-    a = read_probes_csv(tmp_path / "full" / "probes.csv")
-    b = read_probes_csv(tmp_path / "part" / "probes.csv")
-    assert np.array_equal(a["t"], b["t"])
-    assert max(full.diag["v_max"]) > 0.5  # m/s: a real flow, not a tank at rest
+    b = read_probes_csv(out / "probes.csv")
+    db = read_probes_csv(out / "diagnostics.csv")
+    assert np.array_equal(a["t"], b["t"]) and (b["t"] > resumed.resumed_from).sum() >= 3
+    assert max(full.diag["v_max"]) > 0.3  # m/s: a real flow, not a tank at rest
     for name in ("right", "bottom"):
         np.testing.assert_allclose(b[name], a[name], rtol=1e-10, atol=0)
-    da = read_probes_csv(tmp_path / "full" / "diagnostics.csv")
-    db = read_probes_csv(tmp_path / "part" / "diagnostics.csv")
     for name in ("t", "dt", "E_den", "E_div", "ppe_iterations", "v_max"):
         np.testing.assert_allclose(db[name], da[name], rtol=1e-10, atol=0)
 

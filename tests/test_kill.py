@@ -95,6 +95,7 @@ def test_kill_9_inside_an_h5_frame_write(case_file, uninterrupted, tmp_path):
     resume_and_compare(out, uninterrupted)
 
 
+@pytest.mark.slow  # ~10 s: two runs killed from outside
 def test_kill_9_at_random_moments(case_file, uninterrupted, tmp_path):
     rng = random.Random(7)
     for trial in range(2):
