@@ -14,6 +14,8 @@ geometry:
   fluid_blocks:
     - {name: column, origin: [0.0, 0.0], size: [0.68, 0.12]}
 ppe:
+  # the thesis's calibrated value; alpha: auto with alpha_auto: {height: 0.12, length: 0.5}
+  # (H/L = 0.24, the ratio thesis 4.6 gives for this case) gives 0.0546 from the H/L fit
   alpha: 0.05
 time:
   end: 1.0
@@ -30,3 +32,6 @@ probes:
         - {t: 0.348, value: 1576.9, label: experiment}
         - {t: 0.750, value: 1192.3, label: experiment}
         - {t: 0.347, value: 1668.2, label: thesis}
+  # CHOSEN: the same point read as a 10 mm transducer face (the mean of the wall particles
+  # within 5 mm); the sensor size is not given in the thesis. Reported beside A, not tuned.
+  - {name: A_face, position: [1.18, 0.01], radius: 0.005}

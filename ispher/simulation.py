@@ -118,7 +118,7 @@ class Simulation:
         self.probe_names = [p.name for p in case.probes]
         self.series = {"t": [], **{n: [] for n in self.probe_names}}
         self.diag_names = ["dt", "E_den", "E_div", "ppe_iterations", "ppe_residual", "n_free_surface", "v_max",
-                           "wall_crossings"]
+                           "wall_crossings", "wall_contacts"]
         self.diag = {k: [] for k in self.diag_names}
         self.output_s = 0.0
         self.probe_s = 0.0
@@ -140,7 +140,8 @@ class Simulation:
         save_checkpoint(self.out_dir / CHECKPOINT_NAME, particles=self.particles,
                         clock={"t": self.t, "dt": self.dt, "n_steps": self.n_steps, "next_output": self.next_output},
                         stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0,
-                                       **self.stepper.list_state()},
+                                       "wall_contacts": self.stepper.wall_contacts,
+                                       **self.stepper.resume_state()},
                         series=self.series, diag=self.diag)
         self.checkpoint_t = self.t
 
@@ -163,8 +164,9 @@ class Simulation:
         self.next_output = float(c["next_output"])
         self.stepper.crossed[...] = ck["stepper"]["crossed"]
         self.stepper.volume0[...] = ck["stepper"]["volume0"]
+        self.stepper.wall_contacts = int(ck["stepper"].get("wall_contacts", 0))
         if "x_ref" in ck["stepper"]:  # absent from checkpoints of earlier versions
-            self.stepper.restore_list_state(ck["stepper"])
+            self.stepper.restore_resume_state(ck["stepper"])
         self.series = {k: list(ck["series"][k]) for k in self.series}
         self.diag = {k: list(ck["diag"][k]) for k in self.diag}
         if self.checkpoint_every:
@@ -180,7 +182,23 @@ class Simulation:
     def point_data(self):
         P = self.particles
         return {"pressure": P.p, "velocity": P.u, "density": P.rho, "kind": P.kind.astype(np.int32),
-                "free_surface": P.free_surface.astype(np.int32), "id": P.id}
+                "free_surface": P.free_surface.astype(np.int32), "id": P.id, **self.error_fields()}
+
+    def error_fields(self):
+        """Where the errors of E_den and E_div sit (thesis 5.5.2): per particle
+        ``density_error = (rho - rho0) / rho0`` (summation density) and ``divergence`` = div u
+        (1/s), by the operators of the after-correction diagnostics; 0 on dummy particles."""
+        from .engine.operators import density_and_divergence
+
+        P, st = self.particles, self.stepper
+        nc = P.n_centre
+        offsets, indices = st._list_for(P.x)
+        rho, div = density_and_divergence(P.x, P.u, P.mass, nc, offsets, indices, st.h, st.norm)
+        density_error = np.zeros(P.n)
+        divergence = np.zeros(P.n)
+        density_error[:nc] = (rho - st.rho0) / st.rho0
+        divergence[:nc] = div
+        return {"density_error": density_error, "divergence": divergence}
 
     def write_frame(self, writers):
         t0 = time.perf_counter()
@@ -225,7 +243,7 @@ class Simulation:
             while self.t < case.time.end - 1e-12:
                 if self._stop_requested:
                     raise KeyboardInterrupt
-                dt = min(self.dt, case.time.end - self.t)
+                dt = self._step_to_end(self.dt, case.time.end - self.t)
                 report = self.stepper.advance(dt)
                 self.t += dt
                 self.n_steps += 1
@@ -290,8 +308,10 @@ class Simulation:
             t_end=self.t, wall_time_s=wall, probes={k: np.asarray(v) for k, v in self.series.items()},
             diagnostics=diag_max, wall_crossings=self.stepper.wall_crossings, timing=timing,
             extra={"case": case.name, "ispher_version": __version__, "guard": guard,
+                   "wall_contacts": self.stepper.wall_contacts,
                    "resumed_from": self.resumed_from, "checkpoint_t": self.checkpoint_t,
                    "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
+                   "alpha_source": case.ppe.alpha_source,
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),
                    "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0})
@@ -321,6 +341,18 @@ class Simulation:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
 
+    @staticmethod
+    def _step_to_end(dt, remaining):
+        """``dt``, or when fewer than two steps remain, equal steps that land on the end time.
+
+        A last step much shorter than the others is avoided: the density source scales as
+        ``1/dt^2``, and a sliver of a step turns a round-off density error into a pressure
+        kick (measured: a tank at rest got a 3x velocity jump from a 1e-6 s last step).
+        """
+        if remaining <= 2.0 * dt:
+            return remaining / math.ceil(remaining / dt - 1e-9)
+        return dt
+
     def _next_dt(self, dt, v_max):
         """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits."""
         limit = min(self.cfl * self.case.particles.spacing / v_max if v_max > 0 else math.inf, self.dt_viscous)
@@ -339,7 +371,7 @@ class Simulation:
 
     def _record_diag(self, diag_csv, dt, r):
         row = [dt, r.E_den, r.E_div, r.ppe_iterations, r.ppe_residual, r.n_free_surface, r.v_max,
-               self.stepper.wall_crossings]
+               self.stepper.wall_crossings, r.wall_contacts]
         for k, v in zip(self.diag_names, row):
             self.diag[k].append(v)
         if diag_csv is not None:

@@ -21,8 +21,8 @@ def _inf_pressure():
     calls = {"n": 0}
 
     @functools.wraps(original)
-    def call(self, A, b, x0=None):
-        res = original(self, A, b, x0)
+    def call(self, A, b, x0=None, **kw):
+        res = original(self, A, b, x0, **kw)
         calls["n"] += 1
         if calls["n"] > 3 * FAULT_FROM_STEP:  # up to 3 solves per step (surface clamp passes)
             p = res.p.copy()

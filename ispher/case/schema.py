@@ -29,7 +29,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "PPE", "FreeSurface", "Time", "Output", "Guards", "Probe",
+    "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Guards", "Probe",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
 
@@ -186,6 +186,26 @@ class Boundaries(_Model):
         "auto", "Layers of dummy particles behind the wall particle layer; 'auto' uses "
         "enough layers to cover the kernel support 2h.", allowed="1..10 or 'auto'")
     no_slip: bool = _field(True, "No-slip (true) or free-slip (false) walls.")
+    contact_distance: Real = _field(
+        0.25, "Wall contact: a fluid particle that ends a step closer than this to a wall "
+        "line (in D0) is put back at this distance and loses its velocity into the wall; "
+        "each such correction is counted (summary.json wall_contacts). 0 switches it off. "
+        "Not in the thesis: see docs/method.md.", ge=0.0, le=0.5)
+
+
+class Turbulence(_Model):
+    """Sub-particle-scale turbulence (thesis 3.7, eq. 3.29-3.33; Gotoh et al. 2001, Lo & Shao 2002)."""
+
+    model: Literal["sps"] = _field(
+        "sps", "Turbulence model: 'sps', the Smagorinsky eddy viscosity nu_T = (C_s X)^2 |S| "
+        "with the SPS stress 2 nu_T S - (2/3) k I added to the prediction step.")
+    cs: Real = _field(0.12, "Smagorinsky constant C_s (0.12 Lo & Shao 2002; the thesis used "
+                      "about 0.25 on the dam break, 4.5).", gt=0.0, le=1.0)
+    ci: Real = _field(
+        0.0, "Constant C_I of the SPS turbulent kinetic energy k = C_I X^2 |S|^2 (0.0066 in "
+        "Dalrymple & Rogers 2006); 0 leaves the isotropic part to the pressure.", ge=0.0, le=0.1)
+    mixing_length_ratio: Real = _field(
+        1.0, "Mixing length X over the particle spacing D0 (the thesis: X = D0).", gt=0.0, le=4.0)
 
 
 class Physics(_Model):
@@ -194,14 +214,32 @@ class Physics(_Model):
     viscosity: Literal["laminar", "none"] = _field(
         "laminar", "Viscous term of the momentum equation: 'laminar' (thesis 2.34, Lo & "
         "Shao 2002 / Morris form, nu = fluid.viscosity) or 'none'.")
+    turbulence: Turbulence | None = _field(
+        None, "SPS turbulence, e.g. {model: sps, cs: 0.12}; null (the default) for none.")
+
+
+class AlphaAuto(_Model):
+    """Flow scales from which ``ppe.alpha: auto`` takes alpha (thesis 4.6, fig. 4.28)."""
+
+    height: PositiveReal = _field(
+        ..., "Height scale H of the flow: the dam (water column) height, or the wave height.",
+        unit="m", allowed="> 0")
+    length: PositiveReal = _field(
+        ..., "Horizontal length scale L: the run from the dam to the wall, or the length of the "
+        "slope over which the wave deforms.", unit="m", allowed="> 0")
+
+
+ALPHA_GIVEN = "ppe.alpha"
 
 
 class PPE(_Model):
     """Pressure Poisson equation and its solver."""
 
-    alpha: Real = _field(
+    alpha: Annotated[float, Field(ge=0.0, le=1.0), BeforeValidator(_not_bool_number)] | Literal["auto"] = _field(
         0.05, "Weight of the density-invariant source term (thesis eq. 4.1): source = "
-        "alpha (rho0 - rho*)/(rho0 dt^2) + (1 - alpha) div(u*)/dt.", ge=0.0, le=1.0)
+        "alpha (rho0 - rho*)/(rho0 dt^2) + (1 - alpha) div(u*)/dt. 'auto': from the flow's "
+        "height-to-length ratio ppe.alpha_auto (thesis 4.6); the resolved case then holds the "
+        "number and ppe.alpha_source says where it came from.", allowed="0..1 or 'auto'")
     tol: Real = _field(1e-8, "Relative residual at which the PCG iteration stops.",
                        ge=1e-14, le=1e-2)
     max_iter: Integer = _field(500, "Maximum number of PCG iterations per solve.",
@@ -209,6 +247,14 @@ class PPE(_Model):
     preconditioner: Literal["ruge_stuben", "smoothed_aggregation", "none"] = _field(
         "ruge_stuben", "Preconditioner of the conjugate-gradient solve: pyamg algebraic "
         "multigrid (Ruge-Stuben or smoothed aggregation) or none.")
+    amg_reuse_steps: Integer = _field(
+        10, "The multigrid hierarchy is set up afresh every this many time steps and reused "
+        "(with the current matrix on its finest level) in between; 1 = a fresh set-up every "
+        "step. See docs/performance.md for its measured effect on time and on the probes.",
+        ge=1, le=1000)
+    amg_rebuild_ratio: Real = _field(
+        2.0, "A reused hierarchy is rebuilt early when a solve needs more than this many "
+        "times the iterations of the solve after its set-up.", ge=1.0, le=100.0)
     density_source: Literal["compression", "full"] = _field(
         "compression", "Density term of the source: 'compression' lets only rho* > rho0 "
         "enter it (free-surface deficits do not pull particles together); 'full' is the "
@@ -216,6 +262,42 @@ class PPE(_Model):
     on_failure: Literal["stop", "warn"] = _field(
         "stop", "What a PPE solve that does not converge does: stop the run (status "
         "'failed') or warn and continue.")
+    alpha_auto: AlphaAuto | None = _field(
+        None, "Flow scales {height: H, length: L} for alpha: auto (thesis 4.6); null otherwise.")
+    alpha_source: str = _field(
+        ALPHA_GIVEN, "Where the alpha used came from: 'ppe.alpha' (given) or the thesis 4.6 fit "
+        "with its H/L. Written by ispher into the resolved case; a value given is replaced.")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _resolve_auto_alpha(cls, data: Any) -> Any:
+        """``alpha: auto`` -> the number from ``alpha_auto`` (H, L), recorded in ``alpha_source``.
+
+        A resolved case read back (a number, ``alpha_auto`` and an 'auto: ...' source that
+        the fit reproduces) keeps its source; any other number is 'ppe.alpha'.
+        """
+        if not isinstance(data, dict):
+            return data
+        from .alpha_fit import alpha_from_height_length
+
+        data = dict(data)
+        scales = data.get("alpha_auto")
+        estimate = None
+        if isinstance(scales, dict):
+            h, L = scales.get("height"), scales.get("length")
+            if all(isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0 for v in (h, L)):
+                estimate = alpha_from_height_length(float(h), float(L))
+        if data.get("alpha") == "auto":
+            if scales is None:
+                data["alpha_auto"] = {}  # reported as ppe.alpha_auto.height / .length: required key missing
+            if estimate is not None:
+                data["alpha"], data["alpha_source"] = estimate.value, estimate.source
+            return data
+        given = data.get("alpha", 0.05)
+        keeps = (estimate is not None and isinstance(given, (int, float)) and not isinstance(given, bool)
+                 and abs(given - estimate.value) <= 1e-12 and str(data.get("alpha_source", "")).startswith("auto"))
+        data["alpha_source"] = estimate.source if keeps else ALPHA_GIVEN
+        return data
 
 
 class FreeSurface(_Model):
@@ -301,6 +383,11 @@ class Probe(_Model):
     position: Vec2 = _field(
         ..., "Point [x, y] on a wall (within 2 * particles.spacing of a wall segment).",
         unit="m")
+    radius: Real = _field(
+        0.0, "Sensor face radius: 0 interpolates the two wall particles nearest the point "
+        "(as the thesis does); a positive radius averages the wall particles within it, "
+        "weighted by a cubic spline of that radius, like a transducer of that face.",
+        unit="m", ge=0.0, le=1.0)
     reference: ProbeReference | None = _field(
         None, "Reference data (a CSV time series and/or single points) that ispher plot draws "
         "with this probe's history. null for none.")
