@@ -94,6 +94,7 @@ class PPESolver:
         self.reuse_steps = int(reuse_steps)
         self.rebuild_ratio = float(rebuild_ratio)
         self._ml = None
+        self._A_setup = None
         self._age = 0
         self._base_iters = 0
         self._last_iters = 0
@@ -139,5 +140,23 @@ class PPESolver:
     def _setup(self, A):
         self._ml = build_hierarchy(A, self.preconditioner)
         self._M = self._ml.aspreconditioner(cycle="V")
+        self._A_setup = A  # kept for checkpoints: the hierarchy is rebuilt from it on resume
         self._age = 0
         self.setups += 1
+
+    def reuse_state(self) -> dict:
+        """Arrays from which :meth:`restore_reuse_state` rebuilds the reused hierarchy exactly as it
+        stands (the matrix of its set-up and the counters), so that a resumed run repeats the
+        uninterrupted one's preconditioner and iterations."""
+        A = self._A_setup if self._ml is not None else sp.csr_matrix((0, 0))
+        return {"ppe_setup_indptr": A.indptr, "ppe_setup_indices": A.indices, "ppe_setup_data": A.data,
+                "ppe_setup_shape": np.asarray(A.shape), "ppe_counters": np.asarray(
+                    [self._age, self._base_iters, self._last_iters])}
+
+    def restore_reuse_state(self, state) -> None:
+        shape = tuple(int(n) for n in state["ppe_setup_shape"])
+        if shape[0] and self.preconditioner != "none" and self.reuse_steps > 1:
+            self._setup(sp.csr_matrix((state["ppe_setup_data"], state["ppe_setup_indices"],
+                                       state["ppe_setup_indptr"]), shape=shape))
+            self.setups -= 1  # a rebuild of the checkpointed hierarchy, not a new set-up
+        self._age, self._base_iters, self._last_iters = (int(n) for n in state["ppe_counters"])
