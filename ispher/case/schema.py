@@ -29,7 +29,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Probe",
+    "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Guards", "Probe",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
 
@@ -327,6 +327,19 @@ class Time(_Model):
         "time-step controller choose it.", unit="s", allowed="> 0 or 'auto'")
 
 
+class Guards(_Model):
+    """Checks that stop a run whose state can no longer be trusted (ispher.guards)."""
+
+    max_speed: PositiveReal | Literal["auto"] = _field(
+        "auto", "Fluid speed above which the run stops (guard 'speed_limit'): a blow-up shows in "
+        "the velocity first. 'auto' is 10 sqrt(2 g H), H the height of the walls or the "
+        "fluid, whichever is larger.", unit="m/s", allowed="> 0 or 'auto'")
+    wall_crossing: Literal["stop", "warn"] = _field(
+        "stop", "What a fluid particle found behind a wall does: stop the run (guard "
+        "'wall_crossing', status 'failed') or warn once and go on, counting the particles "
+        "that crossed (summary.json wall_crossings).")
+
+
 class Output(_Model):
     """What is written to the output directory."""
 
@@ -334,6 +347,28 @@ class Output(_Model):
     format: Literal["xdmf", "vtu", "both", "none"] = _field(
         "xdmf", "Snapshot format: particles.xdmf + .h5, particles.pvd + .vtu, both, or none.")
     probe_every: Integer = _field(1, "Sample the probes every N time steps.", ge=1)
+
+
+class ReferencePoint(_Model):
+    """One measured or published value of a probe, e.g. an experiment's peak."""
+
+    t: Real = _field(..., "Time of the value.", unit="s")
+    value: Real = _field(..., "The value, in the probe's unit (Pa for a pressure probe).")
+    label: str = _field("reference", "Legend label (points with the same label share a marker).",
+                        min_length=1, allowed="a non-empty name")
+
+
+class ProbeReference(_Model):
+    """Reference data drawn with a probe's history by ``ispher plot``."""
+
+    csv: str | None = _field(
+        None, "CSV file with a header row naming the columns t (s) and value (the probe's unit); "
+        "a relative path is relative to the case file. null for none.",
+        allowed="an existing file with columns t and value")
+    label: str = _field("reference", "Legend label of the csv curve.", min_length=1,
+                        allowed="a non-empty name")
+    points: tuple[ReferencePoint, ...] = _field(
+        (), "Single reference values, e.g. [{t: 0.348, value: 1576.9, label: experiment}].")
 
 
 class Probe(_Model):
@@ -353,6 +388,9 @@ class Probe(_Model):
         "(as the thesis does); a positive radius averages the wall particles within it, "
         "weighted by a cubic spline of that radius, like a transducer of that face.",
         unit="m", ge=0.0, le=1.0)
+    reference: ProbeReference | None = _field(
+        None, "Reference data (a CSV time series and/or single points) that ispher plot draws "
+        "with this probe's history. null for none.")
 
     @field_validator("name")
     @classmethod
@@ -380,6 +418,7 @@ class Case(_Model):
                                        doc=FreeSurface.__doc__ or "")
     time: Time = _field(..., Time.__doc__ or "")
     output: Output = _field(default_factory=Output, doc=Output.__doc__ or "")
+    guards: Guards = _field(default_factory=Guards, doc=Guards.__doc__ or "")
     probes: tuple[Probe, ...] = _field((), "Point sensors sampled during the run.")
     provenance: dict[str, Any] | None = _field(
         None, "Written by ispher into the resolved case file of a run (version, git hash, "
