@@ -173,21 +173,9 @@ def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2
 
 
 @jit
-def unanchored_rows(indptr, cols, anchor):
-    """Rows not connected (through the matrix graph) to any row with a Dirichlet neighbour.
-
-    Returns one representative row per such connected component (breadth-first search).
-    """
-    n = indptr.shape[0] - 1
-    seen = np.zeros(n, np.bool_)
-    queue = np.empty(n, np.int64)
+def _flood(indptr, cols, seen, queue, tail):
+    """Breadth-first search of the matrix graph from the ``queue[:tail]`` rows, marking ``seen``."""
     head = 0
-    tail = 0
-    for i in range(n):
-        if anchor[i] > 0.0:
-            seen[i] = True
-            queue[tail] = i
-            tail += 1
     while head < tail:
         i = queue[head]
         head += 1
@@ -197,24 +185,32 @@ def unanchored_rows(indptr, cols, anchor):
                 seen[j] = True
                 queue[tail] = j
                 tail += 1
+
+
+@jit
+def unanchored_rows(indptr, cols, anchor):
+    """Rows not connected (through the matrix graph) to any row with a Dirichlet neighbour.
+
+    Returns one representative row per such connected component (breadth-first search).
+    """
+    n = indptr.shape[0] - 1
+    seen = np.zeros(n, np.bool_)
+    queue = np.empty(n, np.int64)
+    tail = 0
+    for i in range(n):
+        if anchor[i] > 0.0:
+            seen[i] = True
+            queue[tail] = i
+            tail += 1
+    _flood(indptr, cols, seen, queue, tail)
     reps = []
     for s in range(n):
         if seen[s]:
             continue
         reps.append(s)
         seen[s] = True
-        head = tail = 0
-        queue[tail] = s
-        tail += 1
-        while head < tail:
-            i = queue[head]
-            head += 1
-            for k in range(indptr[i], indptr[i + 1]):
-                j = cols[k]
-                if not seen[j]:
-                    seen[j] = True
-                    queue[tail] = j
-                    tail += 1
+        queue[0] = s
+        _flood(indptr, cols, seen, queue, 1)
     out = np.empty(len(reps), np.int64)
     for i in range(len(reps)):
         out[i] = reps[i]
