@@ -33,10 +33,13 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
   to P = 0 on the surface line, D0/2 outside the surface particles (distance from
   ``rho*/rho0`` through the flat-surface kernel integral, normal from ``grad S``), in
   the PPE (a diagonal term) and in the gradient (ghost moments): a hydrostatic field is
-  then an exact solution near the surface. Surface particles with a negative pressure
-  (a surface cannot pull) are set to P = 0 and the PPE re-solved; boundary particles
-  above the surface ("dry", less than half of their fluid side filled and no fluid
-  particle within 1.2 D0) are air.
+  then an exact solution near the surface. Negative pressures are kept (no clamping
+  of surface particles to P = 0 and re-solve, ``SURFACE_CLAMP_PASSES = 0``): in a
+  plunging breaker's collapsing air pocket, whose particles are all flagged surface,
+  the on/off Dirichlet switching fed a growth from 2 to 44 m/s within 0.08 s (dam
+  break, D0 = 0.006 m, from a checkpoint at 0.65 s: blow-up at 0.78 s with 2 passes,
+  v_max <= 4.6 m/s to 0.80 s without). Boundary particles above the surface ("dry",
+  less than half of their fluid side filled and no fluid particle within 1.2 D0) are air.
 * Dummy pressure (``DUMMY_PRESSURE``): ``P_w + rho0 g . (x_d - x_w)``, the Neumann
   condition of a fixed wall under gravity, instead of ``P_w``.
 * Hydrostatic balance of the source (``WELL_BALANCED``). At rest ``u* = g dt`` and the
@@ -160,8 +163,9 @@ class ISPHStep:
     #: the kernel support is complete, the divergence estimate stands in near the surface) or
     #: "never" (only ``rho* > rho0`` enters)
     DENSITY_EXPANSION = "full_support"
-    #: PPE re-solves that fix surface particles with a negative pressure at P = 0 (ghost model)
-    SURFACE_CLAMP_PASSES = 2
+    #: PPE re-solves that fix surface particles with a negative pressure at P = 0 (ghost model);
+    #: 0 = negative pressures are kept (the switching destabilises collapsing air pockets)
+    SURFACE_CLAMP_PASSES = 0
     #: constant-rate shifting, ``D = SHIFT hs^2`` per step (0 = off): with alpha = 0 nothing else
     #: restores particle positions; it also steadies alpha > 0 at rest
     SHIFT = 0.01
