@@ -82,7 +82,7 @@ def run(case_file, out_dir, overrides, checkpoint_every, resume_dir, quiet):
         click.echo(f"ispher: run failed: {result.reason}\nThe last good state is the last frame of "
                    f"{out_dir}/particles.*; {out_dir}/summary.json has status 'failed'.", err=True)
         sys.exit(EXIT_INTERRUPTED if s.get("guard") == "interrupted" else EXIT_FAILED)
-    probes = ", ".join(f"{k} max {v['max']:.1f} at {v['t_at_max']:.3f} s" for k, v in s["probes"].items()
+    probes = ", ".join(f"{k} max {v['max']:.4g} at {v['t_at_max']:.3f} s" for k, v in s["probes"].items()
                        if v["max"] is not None)
     click.echo(f"ok: {s['n_steps']} steps to t = {s['t_end']:.4f} s in {s['wall_time_s']:.1f} s wall; "
                f"E_den_max {s['E_den_max']:.4f}; wall crossings {s['wall_crossings']}"

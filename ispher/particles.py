@@ -12,8 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FLUID, WALL, DUMMY = 0, 1, 2
-KIND_CODES = {"fluid": FLUID, "wall": WALL, "dummy": DUMMY}
+FLUID, WALL, DUMMY, MOVING = 0, 1, 2, 3
+#: ``moving`` (3): wall and dummy particles of a moving wall (a piston wave maker); they
+#: keep their place in the wall | dummy blocks, so ``index < n_centre`` still tells which
+KIND_CODES = {"fluid": FLUID, "wall": WALL, "dummy": DUMMY, "moving": MOVING}
 
 
 @dataclass
@@ -23,7 +25,7 @@ class Particles:
     p: np.ndarray  # (n,) pressure, Pa (dummies: their wall particle's)
     rho: np.ndarray  # (n,) summation density, kg/m3 (dummies: rho0)
     mass: np.ndarray  # (n,) kg (per unit width)
-    kind: np.ndarray  # (n,) int8: 0 fluid, 1 wall, 2 dummy
+    kind: np.ndarray  # (n,) int8: 0 fluid, 1 wall, 2 dummy, 3 moving wall or dummy
     id: np.ndarray  # (n,) int64, stable particle identity
     free_surface: np.ndarray  # (n,) bool
     wall_of: np.ndarray  # (n - n_fluid,) boundary particle -> its wall particle (global index)

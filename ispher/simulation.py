@@ -164,8 +164,7 @@ class Simulation:
 
     # -- sampling ------------------------------------------------------------
     def probe_values(self):
-        p = self.particles.p
-        return [float(p[pr.wall_index] @ pr.weight) for pr in self.scene.probes]
+        return [pr.sample(self.particles) for pr in self.scene.probes]
 
     def point_data(self):
         P = self.particles
@@ -215,6 +214,8 @@ class Simulation:
                 if self._stop_requested:
                     raise KeyboardInterrupt
                 dt = min(self.dt, case.time.end - self.t)
+                if self.stepper.waves is not None:
+                    self.stepper.waves.before_step(self.t, dt)  # the paddle moves to X(t + dt)
                 report = self.stepper.advance(dt)
                 self.t += dt
                 self.n_steps += 1

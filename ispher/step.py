@@ -72,6 +72,7 @@ from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
 from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
 from .ppe.solver import PPESolver
+from .waves import runtime_waves
 
 
 class SimulationFailed(RuntimeError):
@@ -233,6 +234,8 @@ class ISPHStep:
         self._nlist = None
         self._rebuilds = 0
         self.last_solve = None
+        # waves (issue 4): paddle motion, accelerating-wall dummies, absorbing zones; None without them
+        self.waves = runtime_waves(case, particles, scene)
 
     # -- neighbour list ---------------------------------------------------
     def _list_for(self, x):
@@ -241,6 +244,9 @@ class ISPHStep:
         nf = self.P.n_fluid
         if self._nlist is not None:
             disp = np.max(np.abs(x[:nf] - self._x_ref[:nf])) * np.sqrt(2.0) if nf else 0.0
+            if self.waves is not None and self.waves.moving.size:  # a moving wall
+                mv = self.waves.moving
+                disp = max(disp, float(np.max(np.abs(x[mv] - self._x_ref[mv]))) * np.sqrt(2.0))
             if disp <= 0.5 * self.skin:
                 return self._nlist
         self._nlist = build_neighbour_list(x, self.P.n_centre, self.cutoff)
@@ -363,6 +369,8 @@ class ISPHStep:
         grad = self._gradient(x_star, p_new, offsets, indices, sf)
         u_new = u_star
         u_new[:nf] -= grad * dt
+        if self.waves is not None:
+            self.waves.after_correction(x_star, u_new)  # absorbing zones
         x_new = x.copy()
         x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
         t0 = self.timer.add("operators", t0)
@@ -507,6 +515,8 @@ class ISPHStep:
         if self.DUMMY_PRESSURE == "hydrostatic":
             # Neumann condition of a fixed wall under gravity: dP/dn = rho0 g . n
             p[nc:] += self.rho0 * ((x[nc:] - x[wo]) @ self.g)
+        if self.waves is not None:
+            self.waves.dummy_pressure(p, x)  # an accelerating wall: - rho0 a . (x_d - x_w)
 
     def _shift(self, x, u, dt, offsets, indices, sf, surface):
         """Shifting displacement of the fluid particles at ``x`` (see the class attributes)."""

@@ -25,7 +25,7 @@ from pydantic import BaseModel, TypeAdapter, ValidationError
 
 from .errors import CaseError
 from .schema import (
-    SKIP_SEMANTICS, Case, Geometry, Loc, Particles, Probe, Time, _list_item, _model_in,
+    SKIP_SEMANTICS, Case, Geometry, Loc, Particles, Probe, Time, Waves, _list_item, _model_in,
     _strip_annotated, _union_args, _walk, check_semantics, format_loc,
 )
 
@@ -390,7 +390,8 @@ def _semantic_inputs(data: dict) -> dict[str, Any]:
     ctx = {SKIP_SEMANTICS: True}
     out: dict[str, Any] = {}
     for key, adapter in (("geometry", TypeAdapter(Geometry)), ("particles", TypeAdapter(Particles)),
-                         ("probes", TypeAdapter(tuple[Probe, ...])), ("time", TypeAdapter(Time))):
+                         ("probes", TypeAdapter(tuple[Probe, ...])), ("time", TypeAdapter(Time)),
+                         ("waves", TypeAdapter(Waves))):
         try:
             value = data.get(key, () if key == "probes" else None)
             out[key] = None if value is None else adapter.validate_python(value, context=ctx)
@@ -419,7 +420,7 @@ def _build(data: Any, *, source: str, overrides: Sequence[str],
         sem = check_semantics(**_semantic_inputs(data))
     else:
         sem = check_semantics(geometry=case.geometry, particles=case.particles,
-                              probes=case.probes, time=case.time)
+                              probes=case.probes, time=case.time, waves=case.waves)
     for loc, msg in sem:
         rep.add(loc, msg)
     if rep.problems or case is None:

@@ -29,7 +29,8 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "PPE", "FreeSurface", "Time", "Output", "Probe",
+    "Physics", "PPE", "FreeSurface", "Time", "Output", "Probe", "Waves", "Solitary",
+    "Absorbing", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
 
@@ -254,18 +255,55 @@ class Output(_Model):
     probe_every: Integer = _field(1, "Sample the probes every N time steps.", ge=1)
 
 
+PROBE_KEYS = {
+    "pressure": ("position",),
+    "gauge": ("x", "datum"),
+    "force": ("wall", "segments", "normalise", "depth"),
+    "runup": ("wall", "datum"),
+}
+"""The keys each probe type reads (besides name and type); any other is an error."""
+
+
 class Probe(_Model):
-    """A point sensor; its samples become a column of probes.csv."""
+    """A sensor; its samples become a column of probes.csv (and its extremes summary.json).
+
+    ``pressure``: wall pressure at a point, interpolated from the two nearest wall
+    particles (thesis 4.2). ``gauge``: free-surface elevation at a fixed x (wave gauge,
+    thesis 5.3). ``force``: pressure force per unit width on a named wall face,
+    ``F = sum_i P_i ds_i`` (thesis 4.3, "F = sum P_i D0"). ``runup``: the highest wet
+    point along a named (sloping) wall.
+    """
 
     name: str = _field(..., "Name of the probe, unique; the probes.csv column header.",
                        min_length=1, allowed="a non-empty name without commas, quotes or "
                        "line breaks, not 't'")
-    type: Literal["pressure"] = _field(
-        "pressure", "What is measured: 'pressure' interpolates the pressure of the nearby "
-        "wall particles.")
-    position: Vec2 = _field(
-        ..., "Point [x, y] on a wall (within 2 * particles.spacing of a wall segment).",
-        unit="m")
+    type: Literal["pressure", "gauge", "force", "runup"] = _field(
+        "pressure", "What is measured: 'pressure' (Pa) interpolates the pressure of the nearby "
+        "wall particles; 'gauge' (m) is the free-surface elevation at x minus datum; "
+        "'force' (N/m, or F/(rho g d^2) when normalised) integrates the wall-particle "
+        "pressure along a wall face; 'runup' (m) is the elevation of the highest wet point "
+        "on a wall minus datum.")
+    position: Vec2 | None = _field(
+        None, "pressure probe: point [x, y] on a wall (within 2 * particles.spacing of a wall "
+        "segment).", unit="m", allowed="required for type 'pressure'")
+    x: Real | None = _field(
+        None, "gauge probe: abscissa at which the free-surface elevation is measured.",
+        unit="m", allowed="required for type 'gauge'")
+    wall: str | None = _field(
+        None, "force and runup probes: name of the wall (geometry.walls[].name, or 'tank').",
+        allowed="required for types 'force' and 'runup'")
+    segments: tuple[Integer, Integer] | None = _field(
+        None, "force probe: first and last segment of the wall's polyline that form the face "
+        "(0-based, segment k joins points k and k+1); null for the whole wall.",
+        allowed="0 <= first <= last < number of segments")
+    normalise: Literal["none", "rho_g_d2"] = _field(
+        "none", "force probe: 'rho_g_d2' divides the force by rho0 |g| depth^2 (thesis 4.3).")
+    depth: PositiveReal | None = _field(
+        None, "force probe: the depth d of the normalisation rho_g_d2.", unit="m",
+        allowed="> 0, required with normalise: rho_g_d2")
+    datum: Real = _field(
+        0.0, "gauge and runup probes: elevation subtracted from the measured one (e.g. the "
+        "still-water level, so that the gauge reads eta).", unit="m")
 
     @field_validator("name")
     @classmethod
@@ -276,6 +314,83 @@ class Probe(_Model):
         if v.strip() == "t":
             raise ValueError("'t' is the time column of probes.csv; choose another name")
         return v
+
+
+# --------------------------------------------------------------------------- waves
+class Solitary(_Model):
+    """Initial solitary wave (thesis 3.23-3.26; Monaghan & Kos 1999, Shao & Lo 2003).
+
+    Fluid particles are stacked on the still water (the fluid blocks, whose top must be
+    the still-water level bed + depth) up to eta(x) = A sech^2(k (x - crest_x)),
+    k = sqrt(3 A / (4 d^3)), and given the velocity of the wave.
+    """
+
+    amplitude: PositiveReal = _field(..., "Wave height A above the still-water level.",
+                                     unit="m", allowed="> 0 and amplitude/depth <= 0.6")
+    depth: PositiveReal = _field(..., "Still-water depth d over the flat bed under the wave.",
+                                 unit="m", allowed="> 0")
+    crest_x: Real = _field(..., "Initial abscissa of the crest.", unit="m")
+    bed: Real = _field(0.0, "Elevation of the flat bed under the wave; the still-water level "
+                       "is bed + depth.", unit="m")
+    direction: Literal["right", "left"] = _field(
+        "right", "Direction of travel (+x for 'right').")
+    velocity: Literal["thesis", "mass_flux"] = _field(
+        "thesis", "Horizontal particle velocity under the wave: 'thesis' u = eta sqrt(g/d) "
+        "(thesis eq. 3.26, first-order shallow-water), 'mass_flux' u = c eta / (d + eta) "
+        "(depth-averaged velocity of a wave of permanent form, as in Goring 1978). The "
+        "vertical velocity follows from continuity, v = -(y - bed) du/dx.")
+
+
+class Absorbing(_Model):
+    """Absorbing (damping) zone at one end of the domain (thesis 3.27-3.28; Larsen & Dancy 1983).
+
+    Every step, fluid velocities in the zone are multiplied by
+    f = 1 - exp(-beta (L_d - s)), s the distance into the zone from its start line.
+    """
+
+    side: Literal["left", "right"] = _field(
+        ..., "Which end: the zone is [x_end - length, x_end] at the right end (x_end the "
+        "largest wall x) or [x_start, x_start + length] at the left.")
+    length: PositiveReal = _field(..., "Length L_d of the zone.", unit="m")
+    beta: PositiveReal = _field(
+        2.0, "Decay rate beta of the damping function (thesis 3.28; 2.0 after Xu 2010 and "
+        "Li et al. 2012).", unit="1/m")
+
+
+class Goring(_Model):
+    """Piston motion for a solitary wave (Goring 1978; thesis 3.25)."""
+
+    amplitude: PositiveReal = _field(..., "Target wave height A.", unit="m",
+                                     allowed="> 0 and amplitude/depth <= 0.6")
+    depth: PositiveReal = _field(..., "Still-water depth d at the paddle.", unit="m")
+    start_ratio: Real = _field(
+        0.002, "eta/A at the paddle at t = 0 (fixes the phase lag lambda: k lambda = "
+        "arccosh(1/sqrt(start_ratio))).", gt=0.0, lt=0.5)
+
+
+class PaddleSeries(_Model):
+    """Piston displacement from a user time series (velocity by differentiating its spline)."""
+
+    file: str = _field(..., "CSV file with two columns t (s), displacement (m), one header "
+                       "line allowed; relative paths are taken from the working directory.",
+                       min_length=1, allowed="a readable CSV file")
+
+
+class Paddle(_Model):
+    """A piston wave maker: a named wall moved rigidly in x (give exactly one of goring, series)."""
+
+    wall: str = _field(..., "Name of the wall (geometry.walls[].name) that moves.",
+                       min_length=1, allowed="a wall name")
+    goring: Goring | None = _field(None, "Goring's law dX/dt = c eta(X, t)/(d + eta(X, t)).")
+    series: PaddleSeries | None = _field(None, "Displacement X(t) from a CSV time series.")
+
+
+class Waves(_Model):
+    """Wave generation and absorption; only what is given is built and run."""
+
+    solitary: Solitary | None = _field(None, "Initial solitary wave profile; null for none.")
+    paddle: Paddle | None = _field(None, "Moving piston wave maker; null for none.")
+    absorbing: tuple[Absorbing, ...] = _field((), "Absorbing zones (at most one per side).")
 
 
 class Case(_Model):
@@ -293,7 +408,9 @@ class Case(_Model):
                                        doc=FreeSurface.__doc__ or "")
     time: Time = _field(..., Time.__doc__ or "")
     output: Output = _field(default_factory=Output, doc=Output.__doc__ or "")
-    probes: tuple[Probe, ...] = _field((), "Point sensors sampled during the run.")
+    probes: tuple[Probe, ...] = _field((), "Sensors sampled during the run.")
+    waves: Waves | None = _field(None, "Wave makers and absorbing zones; null for none. "
+                                 + (Waves.__doc__ or ""))
     provenance: dict[str, Any] | None = _field(
         None, "Written by ispher into the resolved case file of a run (version, git hash, "
         "command line); not read by the solver, so a resolved case can be re-run as is.")
@@ -303,7 +420,7 @@ class Case(_Model):
         if info.context and info.context.get(SKIP_SEMANTICS):
             return self
         problems = check_semantics(geometry=self.geometry, particles=self.particles,
-                                   probes=self.probes, time=self.time)
+                                   probes=self.probes, time=self.time, waves=self.waves)
         if problems:
             raise ValueError("; ".join(f"{format_loc(loc)}: {msg}" for loc, msg in problems))
         return self
@@ -684,6 +801,7 @@ def _probe_problems(probes: tuple[Probe, ...], walls: _Walls | None,
                     spacing: float | None) -> list[tuple[Loc, str]]:
     out: list[tuple[Loc, str]] = []
     seen: dict[str, int] = {}
+    by_name = {name: (loc, P) for loc, name, P in walls} if walls else {}
     for i, pr in enumerate(probes):
         if pr.name in seen:
             out.append((("probes", i, "name"), f"= {pr.name!r}: duplicate probe name (also "
@@ -691,7 +809,38 @@ def _probe_problems(probes: tuple[Probe, ...], walls: _Walls | None,
                         "are the probes.csv columns)"))
         else:
             seen[pr.name] = i
-        if walls and spacing is not None:
+        keys = PROBE_KEYS[pr.type]
+        defaults = {"normalise": "none", "datum": 0.0}
+        for key in ("position", "x", "wall", "segments", "normalise", "depth", "datum"):
+            value = getattr(pr, key)
+            if key not in keys and value is not None and value != defaults.get(key):
+                out.append((("probes", i, key), f"= {value!r}: not read by a {pr.type!r} probe "
+                            f"(it reads: {', '.join(keys)})"))
+        required = {"pressure": ("position",), "gauge": ("x",), "force": ("wall",),
+                    "runup": ("wall",)}[pr.type]
+        for key in required:
+            if getattr(pr, key) is None:
+                out.append((("probes", i, key), f"required key missing for a {pr.type!r} probe "
+                            f"{pr.name!r}"))
+        if pr.type == "force" and pr.normalise == "rho_g_d2" and pr.depth is None:
+            out.append((("probes", i, "depth"), "required key missing: normalise: rho_g_d2 "
+                        "divides by rho0 |g| depth^2 (m)"))
+        if pr.wall is not None and walls is not None:
+            if pr.wall not in by_name:
+                out.append((("probes", i, "wall"), f"= {pr.wall!r}: no such wall (walls: "
+                            f"{', '.join(repr(n) for n in by_name) or 'none'})"))
+            elif pr.segments is not None:
+                nseg = len(by_name[pr.wall][1]) - 1
+                a, b = pr.segments
+                if not 0 <= a <= b < nseg:
+                    out.append((("probes", i, "segments"), f"= [{a}, {b}]: wall {pr.wall!r} has "
+                                f"{nseg} segments; need 0 <= first <= last <= {nseg - 1}"))
+        if pr.type == "gauge" and pr.x is not None and walls:
+            xs = np.concatenate([P[:, 0] for _, _, P in walls])
+            if not xs.min() <= pr.x <= xs.max():
+                out.append((("probes", i, "x"), f"= {pr.x!r}: gauge {pr.name!r} lies outside the "
+                            f"walls' x range [{_num(xs.min())}, {_num(xs.max())}] m"))
+        if pr.type == "pressure" and pr.position is not None and walls and spacing is not None:
             dist, w = _nearest_wall(np.asarray(pr.position, dtype=float),
                                     [p for _, _, p in walls])
             if dist > 2 * spacing:
@@ -704,9 +853,63 @@ def _probe_problems(probes: tuple[Probe, ...], walls: _Walls | None,
     return out
 
 
+#: largest A/d accepted: the first-order solitary theory (and Goring's law) is poor beyond
+#: it and a solitary wave breaks near A/d = 0.78 (McCowan 1894)
+MAX_AMPLITUDE_RATIO = 0.6
+
+
+def _wave_problems(waves: Waves, geometry: Geometry | None, walls: _Walls | None,
+                   spacing: float | None) -> list[tuple[Loc, str]]:
+    out: list[tuple[Loc, str]] = []
+    sol = waves.solitary
+    if sol is not None:
+        ratio = sol.amplitude / sol.depth
+        if ratio > MAX_AMPLITUDE_RATIO:
+            out.append((("waves", "solitary", "amplitude"), f"= {sol.amplitude!r}: amplitude/depth "
+                        f"= {ratio:.3g} > {MAX_AMPLITUDE_RATIO} (first-order solitary theory; "
+                        "waves break near 0.78)"))
+        if geometry is not None and spacing is not None:
+            level = sol.bed + sol.depth
+            tops = [b.origin[1] + b.size[1] for b in geometry.fluid_blocks]
+            if not any(abs(t - level) <= 0.5 * spacing for t in tops):
+                out.append((("waves", "solitary", "depth"), f"= {sol.depth!r}: the still-water "
+                            f"level bed + depth = {_num(level)} m is not the top of any fluid "
+                            f"block (tops: {', '.join(_num(t) for t in tops)} m); the wave is "
+                            "stacked on the still water"))
+    pad = waves.paddle
+    if pad is not None:
+        loc: Loc = ("waves", "paddle")
+        if (pad.goring is None) == (pad.series is None):
+            out.append((loc, "give exactly one of goring (Goring's law) or series (a CSV time "
+                        "series)"))
+        if pad.goring is not None and pad.goring.amplitude / pad.goring.depth > MAX_AMPLITUDE_RATIO:
+            out.append((loc + ("goring", "amplitude"), f"= {pad.goring.amplitude!r}: amplitude/"
+                        f"depth = {pad.goring.amplitude / pad.goring.depth:.3g} > "
+                        f"{MAX_AMPLITUDE_RATIO}"))
+        if geometry is not None:
+            names = [w.name for w in geometry.walls]
+            if pad.wall not in names:
+                out.append((loc + ("wall",), f"= {pad.wall!r}: no such wall in geometry.walls "
+                            f"({', '.join(repr(n) for n in names) or 'none'}; the tank cannot move)"))
+    sides: dict[str, int] = {}
+    for i, zone in enumerate(waves.absorbing):
+        loc = ("waves", "absorbing", i)
+        if zone.side in sides:
+            out.append((loc + ("side",), f"= {zone.side!r}: a second zone on that side (also "
+                        f"waves.absorbing[{sides[zone.side]}]); give one zone per side"))
+        sides.setdefault(zone.side, i)
+        if walls:
+            xs = np.concatenate([P[:, 0] for _, _, P in walls])
+            if zone.length >= xs.max() - xs.min():
+                out.append((loc + ("length",), f"= {zone.length!r}: longer than the domain "
+                            f"({_num(xs.max() - xs.min())} m between the walls' ends)"))
+    return out
+
+
 def check_semantics(*, geometry: Geometry | None = None, particles: Particles | None = None,
                     probes: tuple[Probe, ...] | None = None,
-                    time: Time | None = None) -> list[tuple[Loc, str]]:
+                    time: Time | None = None,
+                    waves: Waves | None = None) -> list[tuple[Loc, str]]:
     """Consistency checks across fields, as (key path, message) pairs.
 
     Walls: at least one; unique names; no zero-length segments or self-crossings; no
@@ -733,6 +936,8 @@ def check_semantics(*, geometry: Geometry | None = None, particles: Particles | 
         out += _block_problems(geometry, walls, spacing, tol)
     if probes is not None:
         out += _probe_problems(probes, walls, spacing)
+    if waves is not None:
+        out += _wave_problems(waves, geometry, walls, spacing)
     if time is not None and isinstance(time.dt_max, float) and isinstance(time.dt_initial, float):
         if time.dt_initial > time.dt_max:
             out.append((("time", "dt_initial"), f"= {time.dt_initial!r}: must be <= "

@@ -8,7 +8,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..engine.kernel import kernel_norm
-from ..particles import DUMMY, FLUID, WALL, Particles
+from ..particles import DUMMY, FLUID, MOVING, WALL, Particles
 from .lattice import block_lattice, lattice_kernel_sum
 from .walls import WallParticles, build_walls, signed_side
 
@@ -25,6 +25,9 @@ class PressureProbe:
     position: tuple[float, float]
     wall_index: np.ndarray  # global particle indices
     weight: np.ndarray
+
+    def sample(self, P) -> float:
+        return float(P.p[self.wall_index] @ self.weight)
 
 
 @dataclass(frozen=True)
@@ -61,9 +64,18 @@ def build(case) -> tuple[Particles, Scene]:
     norm = kernel_norm(h)
 
     polylines = wall_polylines(case)
-    walls = build_walls(polylines, spacing=dw, n_layers=n_layers)
+    paddle = case.waves.paddle if case.waves is not None else None
+    walls = build_walls(polylines, spacing=dw, n_layers=n_layers,
+                        moving=(paddle.wall,) if paddle is not None else ())
 
     xf = np.concatenate([block_lattice(b.origin, b.size, d0) for b in case.geometry.fluid_blocks])
+    waves = case.waves
+    sol = waves.solitary if waves is not None else None
+    if sol is not None:
+        from ..waves.solitary import stack_particles
+
+        xf = np.concatenate([xf, stack_particles(xf, amplitude=sol.amplitude, depth=sol.depth,
+                                                 crest_x=sol.crest_x, bed=sol.bed, spacing=d0)])
     # fluid particles must start on the fluid side of every wall, at least D0/4 from it
     side = signed_side(xf, polylines)
     bad = side < 0.25 * d0
@@ -89,9 +101,23 @@ def build(case) -> tuple[Particles, Scene]:
         wall_normal=walls.normal.copy(), n_fluid=nf, n_wall=nw,
     )
 
+    if sol is not None:
+        from ..waves.solitary import initial_velocity
+
+        particles.u[:nf] = initial_velocity(
+            xf, amplitude=sol.amplitude, depth=sol.depth, crest_x=sol.crest_x, bed=sol.bed,
+            g=float(np.linalg.norm(case.fluid.gravity)), formula=sol.velocity,
+            sign=1.0 if sol.direction == "right" else -1.0)
+    if paddle is not None:  # the paddle's wall and dummy particles: kind MOVING (3)
+        wid = walls.names.index(paddle.wall)
+        particles.kind[nf + np.flatnonzero(walls.wall_name == wid)] = MOVING
+        particles.kind[nf + nw + np.flatnonzero(walls.dummy_wall_name == wid)] = MOVING
+
     tree = cKDTree(walls.x_wall)
     probes = []
     for pr in case.probes:
+        if pr.type != "pressure":
+            continue
         dist, idx = tree.query(np.asarray(pr.position, float), k=2)
         dist = np.maximum(dist, 1e-12)
         w = (1.0 / dist) / np.sum(1.0 / dist)
@@ -104,4 +130,15 @@ def build(case) -> tuple[Particles, Scene]:
     hi[1] += hi[1] - lo[1]  # open-top tanks: splashes may rise above the walls
     fluid_height = max(b.size[1] for b in case.geometry.fluid_blocks)
     scene = Scene(d0, h, rho0, dw, polylines, walls, probes, lo, hi, fluid_height)
+    if any(pr.type != "pressure" for pr in case.probes):
+        from ..probes import build_probe
+
+        built = {p.name: p for p in probes}
+        for pr in case.probes:
+            if pr.type != "pressure":
+                try:
+                    built[pr.name] = build_probe(pr, case=case, particles=particles, scene=scene)
+                except ValueError as err:
+                    raise GeometryError(f"probes: {pr.name!r}: {err}") from None
+        probes[:] = [built[pr.name] for pr in case.probes]  # in the case's order
     return particles, scene

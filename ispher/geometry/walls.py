@@ -25,6 +25,7 @@ class WallParticles:
     x_dummy: np.ndarray  # (nd, 2)
     dummy_wall: np.ndarray  # (nd,) index of the wall particle a dummy copies its pressure from
     names: tuple[str, ...]
+    dummy_wall_name: np.ndarray  # (nd,) index into names of the polyline a dummy was built for
 
 
 def _segments(polylines):
@@ -67,7 +68,7 @@ def signed_side(points, polylines):
     return best_side
 
 
-def build_walls(polylines, *, spacing: float, n_layers: int) -> WallParticles:
+def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, ...] = ()) -> WallParticles:
     """Wall and dummy particles for named polylines ``[(name, (k, 2) points), ...]``.
 
     Each segment is cut into ``m = round(L / D_w)`` cells; particles sit at the
@@ -76,6 +77,11 @@ def build_walls(polylines, *, spacing: float, n_layers: int) -> WallParticles:
     (first row D0/2 in front of it) thus continues the wall lattice without a gap
     or an overlap, so wall particles have rho0 at rest and the density source is
     not polluted at walls. The wall line itself is the physical wall.
+
+    Walls named in ``moving`` (a piston) keep every dummy on their own solid side even where
+    another wall's fluid side lies (behind a paddle standing on a floor), and their dummies
+    copy the pressure of their own wall particles only: the paddle carries its full kernel
+    support with it.
     """
     rows = []  # (points, normals, wall index, priority)
     for w, (_, pts) in enumerate(polylines):
@@ -103,15 +109,28 @@ def build_walls(polylines, *, spacing: float, n_layers: int) -> WallParticles:
     # wall particles first, then dummies layer by layer; drop fluid-side candidates, then duplicates
     order = np.argsort(pri, kind="stable")
     pts, nrm, wid, pri = pts[order], nrm[order], wid[order], pri[order]
-    ok = (pri == 0) | (signed_side(pts, polylines) < -0.25 * spacing)
+    side = signed_side(pts, polylines)
+    for name in moving:
+        w = [n for n, _ in polylines].index(name)
+        own = wid == w
+        side[own] = signed_side(pts[own], [polylines[w]])
+    ok = (pri == 0) | (side < -0.25 * spacing)
     pts, nrm, wid, pri = pts[ok], nrm[ok], wid[ok], pri[ok]
     keep = _dedupe(pts, 0.5 * spacing)
     pts, nrm, wid, pri = pts[keep], nrm[keep], wid[keep], pri[keep]
     is_wall = pri == 0
     xw, xd = pts[is_wall], pts[~is_wall]
     _, nearest = cKDTree(xw).query(xd) if len(xd) else (None, np.zeros(0, np.int64))
-    return WallParticles(xw, nrm[is_wall], wid[is_wall], xd, np.asarray(nearest, np.int64),
-                         tuple(name for name, _ in polylines))
+    nearest = np.asarray(nearest, np.int64)
+    wid_w, wid_d = wid[is_wall], wid[~is_wall]
+    for name in moving:  # a moving wall's dummies map to its own wall particles, the others' to theirs
+        w = [n for n, _ in polylines].index(name)
+        for sel, pool in ((wid_d == w, wid_w == w), (wid_d != w, wid_w != w)):
+            if sel.any() and pool.any():
+                idx = np.flatnonzero(pool)
+                nearest[sel] = idx[cKDTree(xw[idx]).query(xd[sel])[1]]
+    return WallParticles(xw, nrm[is_wall], wid_w, xd, nearest,
+                         tuple(name for name, _ in polylines), wid_d)
 
 
 def _dedupe(points, radius):
