@@ -370,7 +370,7 @@ class ISPHStep:
         u_new = u_star
         u_new[:nf] -= grad * dt
         if self.waves is not None:
-            self.waves.after_correction(x_star, u_new)  # absorbing zones
+            self.waves.after_correction(x_star, u_new, dt)  # absorbing zones
         x_new = x.copy()
         x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
         t0 = self.timer.add("operators", t0)

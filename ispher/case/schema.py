@@ -355,6 +355,11 @@ class Absorbing(_Model):
     beta: PositiveReal = _field(
         2.0, "Decay rate beta of the damping function (thesis 3.28; 2.0 after Xu 2010 and "
         "Li et al. 2012).", unit="1/m")
+    period: PositiveReal | None = _field(
+        None, "null: multiply by f every time step (thesis 3.27 as written; the damping then "
+        "depends on dt). A time T: multiply by f^(dt/T), the thesis's factor once per T "
+        "seconds whatever the step (a departure from the thesis).", unit="s",
+        allowed="> 0 or null")
 
 
 class Goring(_Model):

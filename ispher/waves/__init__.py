@@ -78,10 +78,10 @@ class WaveRuntime:
             return
         p[self.dummy] -= self.rho0 * self.a * (x[self.dummy, 0] - x[self.dummy_wall, 0])
 
-    def after_correction(self, x: np.ndarray, u: np.ndarray) -> None:
+    def after_correction(self, x: np.ndarray, u: np.ndarray, dt: float) -> None:
         if self.absorbing is not None:
             nf = self.P.n_fluid
-            self.absorbing.damp(x[:nf], u[:nf])
+            self.absorbing.damp(x[:nf], u[:nf], dt)
 
 
 def runtime_waves(case, particles, scene) -> WaveRuntime | None:

@@ -5,9 +5,12 @@ velocity is damped as ``U_d = U_0 f(s)`` with ``f(s) = 1 - exp(-beta (L_d - s))`
 (thesis eq. 3.27, 3.28; Larsen & Dancy 1983, in ISPH after Xu 2010 and Li et al. 2012,
 beta = 2). The thesis applies it to "the particle velocity"; here, as in those ISPH
 papers, every fluid particle in the zone has its velocity multiplied by ``f`` once per
-time step, after the pressure correction (so the move uses the damped velocity). Note
-that a per-step factor makes the damping rate depend on dt (the thesis is silent on
-this); f < 1 already at the start line (``1 - exp(-beta L_d)``).
+time step, after the pressure correction (so the move uses the damped velocity). A
+per-step factor makes the damping rate depend on dt (the thesis is silent on this) and
+f < 1 already at the start line (``1 - exp(-beta L_d)``): with dt ~ 1e-3 s the zone's
+entry stops the flow within tens of steps, which reflects. ``period: T`` (a departure,
+off by default) applies ``f^(dt/T)`` instead: the thesis's factor once per T seconds
+whatever dt, i.e. a relaxation ``du/dt = ln(f) u / T``.
 """
 from __future__ import annotations
 
@@ -27,15 +30,16 @@ class AbsorbingZones:
     def __init__(self, zones, x_min: float, x_max: float):
         self.zones = []
         for z in zones:
-            if z.side == "right":
-                self.zones.append((x_max - z.length, 1.0, z.length, z.beta))
-            else:
-                self.zones.append((x_min + z.length, -1.0, z.length, z.beta))
+            start, direction = (x_max - z.length, 1.0) if z.side == "right" else (x_min + z.length, -1.0)
+            self.zones.append((start, direction, z.length, z.beta, z.period))
 
-    def damp(self, x: np.ndarray, u: np.ndarray) -> None:
-        """Multiply the velocities ``u`` of the fluid particles at ``x`` by f (in place)."""
-        for x0, direction, length, beta in self.zones:
+    def damp(self, x: np.ndarray, u: np.ndarray, dt: float) -> None:
+        """Multiply the velocities ``u`` of the fluid particles at ``x`` by f, or f^(dt/T) (in place)."""
+        for x0, direction, length, beta, period in self.zones:
             s = direction * (x[:, 0] - x0)
             sel = np.flatnonzero(s >= 0.0)
             if sel.size:
-                u[sel] *= damping_factor(s[sel], length=length, beta=beta)[:, None]
+                f = damping_factor(s[sel], length=length, beta=beta)
+                if period is not None:
+                    f = f ** (dt / period)
+                u[sel] *= f[:, None]

@@ -1,0 +1,249 @@
+"""Waves (issue 4): solitary profile, absorbing zone, paddle laws, gauge/force/run-up probes, schema errors.
+
+The physics runs are coarse versions of ``tools/validate_solitary.py`` with looser,
+stated tolerances; the unit tests check the formulas against their equations.
+"""
+import copy
+import math
+
+import numpy as np
+import pytest
+
+from conftest import tank_case
+from ispher.case import CaseError, case_from_dict
+
+G = 9.81
+
+
+def flat_case(*, d0=0.015, depth=0.15, amplitude=0.03, length=3.0, crest_x=1.05, end=0.8, **extra):
+    """A flat channel with an initial solitary wave and gauges 2 d and 6 d ahead of the crest."""
+    data = {
+        "name": "solitary_test",
+        "particles": {"spacing": d0},
+        "geometry": {"tank": {"length": length, "height": 2 * depth},
+                     "fluid_blocks": [{"origin": [0.0, 0.0], "size": [length, depth]}]},
+        "waves": {"solitary": {"amplitude": amplitude, "depth": depth, "crest_x": crest_x}},
+        "time": {"end": end},
+        "output": {"format": "none"},
+        "probes": [{"name": f"G{n}", "type": "gauge", "x": crest_x + n * depth, "datum": depth}
+                   for n in (0, 2, 6)],
+    }
+    for key, value in extra.items():
+        data[key] = value
+    return data
+
+
+def problems(data):
+    with pytest.raises(CaseError) as info:
+        case_from_dict(data, source="<t>")
+    return info.value.problems
+
+
+def one(probs, *needles):
+    hits = [p for p in probs if all(n in p for n in needles)]
+    assert len(hits) == 1, (needles, probs)
+    return hits[0]
+
+
+# ------------------------------------------------------------------ formulas
+def test_solitary_formulas():
+    from ispher.waves.solitary import celerity, elevation, initial_velocity, wave_number
+
+    A, d = 0.03, 0.15
+    k = wave_number(A, d)
+    assert math.isclose(k, math.sqrt(3 * A / (4 * d**3)))
+    assert math.isclose(celerity(A, d, G), math.sqrt(G * (d + A)))
+    assert math.isclose(float(elevation(1.0, amplitude=A, depth=d, crest_x=1.0)), A)
+    assert math.isclose(float(elevation(1.0 + 1.0 / k, amplitude=A, depth=d, crest_x=1.0)),
+                        A / math.cosh(1.0) ** 2)
+    x = np.array([[1.0, 0.05], [1.0 + 0.3, 0.1]])
+    u_th = initial_velocity(x, amplitude=A, depth=d, crest_x=1.0, bed=0.0, g=G, formula="thesis")
+    u_mf = initial_velocity(x, amplitude=A, depth=d, crest_x=1.0, bed=0.0, g=G, formula="mass_flux")
+    assert math.isclose(u_th[0, 0], A * math.sqrt(G / d))  # thesis eq. 3.26 at the crest
+    assert math.isclose(u_mf[0, 0], celerity(A, d, G) * A / (d + A))
+    assert u_th[0, 1] == 0.0 and u_th[1, 1] > 0.0  # the surface rises ahead of the crest
+    left = initial_velocity(x, amplitude=A, depth=d, crest_x=1.0, bed=0.0, g=G, formula="thesis", sign=-1.0)
+    np.testing.assert_allclose(left[:, 0], -u_th[:, 0])
+
+
+def test_stacked_columns_hold_the_profile():
+    from ispher.geometry.build import build
+    from ispher.waves.solitary import elevation
+
+    case = case_from_dict(flat_case(), source="<t>")
+    P, _ = build(case)
+    d0 = case.particles.spacing
+    x = P.x[:P.n_fluid]
+    cols = np.round(x[:, 0] / d0 - 0.5).astype(int)
+    height = np.bincount(cols) * d0 - 0.15
+    xc = (np.arange(len(height)) + 0.5) * d0
+    eta = elevation(xc, amplitude=0.03, depth=0.15, crest_x=1.05)
+    assert np.abs(height - eta).max() <= 0.5 * d0 + 1e-12
+    assert P.u[:P.n_fluid, 0].max() > 0.0 and P.u[P.n_fluid:].max() == 0.0
+
+
+def test_damping_factor():
+    from ispher.waves.absorbing import AbsorbingZones, damping_factor
+
+    f = damping_factor(np.array([-0.1, 0.0, 0.5, 1.0, 1.1]), length=1.0, beta=2.0)
+    np.testing.assert_allclose(f, [1.0, 1.0 - math.exp(-2.0), 1.0 - math.exp(-1.0), 0.0, 1.0])
+
+    class Zone:
+        side, length, beta, period = "left", 1.0, 2.0, None
+    z = AbsorbingZones([Zone()], 0.0, 5.0)
+    x = np.array([[0.0, 0.1], [0.5, 0.1], [2.0, 0.1]])
+    u = np.ones((3, 2))
+    z.damp(x, u, 1e-3)
+    np.testing.assert_allclose(u[:, 0], [0.0, 1.0 - math.exp(-1.0), 1.0])  # left zone: s from x = 1
+    Zone.period = 0.1
+    z = AbsorbingZones([Zone()], 0.0, 5.0)
+    u = np.ones((3, 2))
+    for _ in range(100):  # 100 steps of 1 ms = one period: the thesis's factor once
+        z.damp(x, u, 1e-3)
+    np.testing.assert_allclose(u[:, 0], [0.0, 1.0 - math.exp(-1.0), 1.0])
+
+
+def test_goring_motion_law():
+    from ispher.waves.paddle import GoringMotion
+    from ispher.waves.solitary import celerity
+
+    A, d = 0.03, 0.15
+    m = GoringMotion(amplitude=A, depth=d, g=G, start_ratio=0.002, t_end=6.0)
+    assert math.isclose(m.stroke, math.sqrt(16 * A * d / 3))
+    X_end, V_end, _ = m(6.0)
+    assert abs(X_end - m.stroke) < 0.01 * m.stroke and V_end < 1e-3
+    X0, V0, _ = m(0.0)
+    assert X0 == 0.0 and math.isclose(V0, celerity(A, d, G) * 0.002 * A / (d + 0.002 * A), rel_tol=1e-3)
+    # V is dX/dt and a is dV/dt (central differences)
+    for t in (0.6, 1.0, 1.4):
+        h = 1e-4
+        Xp, Vp, _ = m(t + h)
+        Xm, Vm, _ = m(t - h)
+        _, V, a = m(t)
+        assert math.isclose((Xp - Xm) / (2 * h), V, rel_tol=1e-3, abs_tol=1e-6)
+        assert math.isclose((Vp - Vm) / (2 * h), a, rel_tol=1e-2, abs_tol=1e-4)
+
+
+def test_series_motion(tmp_path):
+    from ispher.waves.paddle import SeriesMotion
+
+    t = np.linspace(0.0, 2.0, 201)
+    path = tmp_path / "paddle.csv"
+    path.write_text("t,displacement\n" + "\n".join(f"{a},{0.1 * math.sin(a)}" for a in t))
+    m = SeriesMotion(str(path))
+    X, V, a = m(1.0)
+    assert math.isclose(X, 0.1 * math.sin(1.0), rel_tol=1e-6)
+    assert math.isclose(V, 0.1 * math.cos(1.0), rel_tol=1e-4)
+    assert math.isclose(a, -0.1 * math.sin(1.0), rel_tol=1e-2)
+    assert m(3.0)[1:] == (0.0, 0.0) and m(-1.0) == (0.0, 0.0, 0.0)
+    path.write_text("t,x\n0,0\n1,0.1\nnot,a number\n")
+    with pytest.raises(ValueError, match="line 4 is not two numbers"):
+        SeriesMotion(str(path))
+    path.write_text("0,0\n1,0.1\n0.5,0.2\n2,0\n")
+    with pytest.raises(ValueError, match="increase strictly"):
+        SeriesMotion(str(path))
+
+
+# ------------------------------------------------------------------ schema
+def test_probe_keys_by_type():
+    data = tank_case()
+    data["probes"] = [{"name": "g", "type": "gauge", "position": [0.2, 0.0]},
+                      {"name": "f", "type": "force", "wall": "nowhere"},
+                      {"name": "F", "type": "force", "wall": "tank", "segments": [2, 3],
+                       "normalise": "rho_g_d2"},
+                      {"name": "p", "type": "pressure"}]
+    probs = problems(data)
+    one(probs, "probes[0].position", "not read by a 'gauge' probe")
+    one(probs, "probes[0].x", "required key missing for a 'gauge' probe")
+    one(probs, "probes[1].wall = 'nowhere'", "no such wall", "'tank'")
+    one(probs, "probes[2].segments = [2, 3]", "3 segments")
+    one(probs, "probes[2].depth", "required key missing")
+    one(probs, "probes[3].position", "required key missing for a 'pressure' probe")
+
+
+def test_wave_keys_checked():
+    data = flat_case()
+    data["waves"]["solitary"]["amplitude"] = 0.1
+    data["waves"]["absorbing"] = [{"side": "right", "length": 0.5}, {"side": "right", "length": 4.0}]
+    data["waves"]["paddle"] = {"wall": "tank", "goring": {"amplitude": 0.03, "depth": 0.15},
+                               "series": {"file": "x.csv"}}
+    probs = problems(data)
+    one(probs, "waves.solitary.amplitude = 0.1", "amplitude/depth = 0.667 > 0.6")
+    one(probs, "waves.absorbing[1].side = 'right'", "one zone per side")
+    one(probs, "waves.absorbing[1].length = 4.0", "longer than the domain")
+    one(probs, "waves.paddle", "exactly one of goring")
+    one(probs, "waves.paddle.wall = 'tank'", "no such wall")
+    data = flat_case()
+    data["waves"]["solitary"]["depth"] = 0.2
+    one(problems(data), "waves.solitary.depth = 0.2", "not the top of any fluid block")
+    data = flat_case()
+    data["waves"]["absorbing"] = [{"side": "middle", "length": 1.0}]
+    one(problems(data), "waves.absorbing[0].side = 'middle'", "'left' or 'right'")
+
+
+def test_case_without_waves_builds_no_wave_hooks(make_tank):
+    from ispher.geometry.build import build
+    from ispher.step import ISPHStep
+
+    case = make_tank()
+    P, scene = build(case)
+    assert ISPHStep(case, P, scene).waves is None
+    assert set(np.unique(P.kind)) == {0, 1, 2}
+
+
+# ------------------------------------------------------------------ runs
+def test_hydrostatic_force_gauge_and_runup():
+    """Tank at rest (0.4 m, D0 = 0.02 m): force on the right wall = rho g H^2 / 2 within 3 %,
+    on the floor rho g H L within 2 %; gauge reads the still level within D0/10; run-up on
+    the right wall within one D0 of the surface (its wet particles sit D0/2 below it)."""
+    from ispher.simulation import Simulation
+
+    H, L = 0.4, 0.4
+    data = tank_case(d0=0.02, end=0.6)
+    data["probes"] = [
+        {"name": "F_right", "type": "force", "wall": "tank", "segments": [2, 2]},
+        {"name": "F_norm", "type": "force", "wall": "tank", "segments": [2, 2], "normalise": "rho_g_d2",
+         "depth": H},
+        {"name": "F_floor", "type": "force", "wall": "tank", "segments": [1, 1]},
+        {"name": "eta", "type": "gauge", "x": 0.2, "datum": H},
+        {"name": "R", "type": "runup", "wall": "tank", "datum": H},
+    ]
+    sim = Simulation(case_from_dict(data, source="<t>"), progress=False)
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    t = np.asarray(sim.series["t"])
+    late = t > 0.4
+    mean = {k: float(np.mean(np.asarray(v)[late])) for k, v in sim.series.items() if k != "t"}
+    rho_g = 1000.0 * G
+    assert abs(mean["F_right"] / (rho_g * H**2 / 2) - 1.0) < 0.03, mean
+    assert abs(mean["F_norm"] - 0.5) < 0.015, mean
+    assert abs(mean["F_floor"] / (rho_g * H * L) - 1.0) < 0.02, mean
+    assert abs(mean["eta"]) < 0.002, mean
+    assert -0.02 <= mean["R"] <= 0.0, mean
+
+
+@pytest.fixture(scope="module")
+def coarse_solitary():
+    from ispher.simulation import Simulation
+
+    case = case_from_dict(flat_case(), source="<t>")
+    sim = Simulation(case, progress=False)
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    return case, {k: np.asarray(v) for k, v in sim.series.items()}, sim.stepper.wall_crossings
+
+
+def test_solitary_celerity_coarse(coarse_solitary):
+    """D0 = d/10 (A = 2 D0): crest celerity between the gauges 2 d and 6 d ahead within 4 %
+    of sqrt(g (d + A)) (validation tool at d/15: see README); height kept within 15 %."""
+    from ispher.waves.gauges import celerity_fit, crest
+    from ispher.waves.solitary import celerity
+
+    case, s, crossings = coarse_solitary
+    c = celerity(0.03, 0.15, G)
+    t2, h2 = crest(s["t"], s["G2"])
+    t6, h6 = crest(s["t"], s["G6"])
+    c_num = celerity_fit([1.05 + 0.3, 1.05 + 0.9], [t2, t6])
+    assert abs(c_num / c - 1.0) < 0.04, (c_num, c)
+    assert abs(h6 / 0.03 - 1.0) < 0.15, h6
+    assert crossings == 0

@@ -1,0 +1,198 @@
+"""Solitary wave on a flat bed: celerity, height loss, absorbing-zone reflection, Goring paddle.
+
+    python tools/validate_solitary.py [--out out/validate_solitary] [--set KEY=VALUE ...] [--no-run]
+    python tools/validate_solitary.py --reflection [--baseline]   (a longer run: the reflected wave)
+    python tools/validate_solitary.py --paddle                    (cases/solitary_paddle.yaml)
+
+Flat bed (cases/solitary_flat.yaml, A/d = 0.2): the crest arrival time at gauges
+G2..G10 (2 d .. 10 d from the initial crest; sub-sample parabola at the peak) gives the
+celerity by a least-squares fit, compared with c = sqrt(g (d + A)) (thesis 3.24; goal
+within 2 %); the crest height at G10 against A and against G2 (goal: loss under 5 %).
+``--reflection`` runs on until the wave has come back from the right end and reports
+the largest elevation at G_ref after the incident wave has gone, over the incident
+crest height (goal under 5 %); ``--baseline`` runs the same without the absorbing zone
+(the end wall reflects). ``--paddle``: the wave made by Goring's piston law, its height
+at the gauge 5 d from the paddle against the target A (goal within 5 %) and its shape
+against sech^2. Writes PNGs into --out. Nothing here is tuned to pass.
+"""
+import argparse
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+
+def run(case, out, sets):
+    cmd = [sys.executable, "-m", "ispher", "run", str(case), "--out", str(out), "--quiet"]
+    cmd += [x for s in sets for x in ("--set", s)]
+    print("$", " ".join(cmd[1:]), flush=True)
+    subprocess.run(cmd, check=False, cwd=ROOT)
+
+
+def load(out):
+    s = json.loads((out / "summary.json").read_text())
+    data = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
+    return s, data
+
+
+def plot(path, t, series, theory, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for (name, eta), (tt, th) in zip(series, theory):
+        line, = ax.plot(t, eta, label=name)
+        if th is not None:
+            ax.plot(tt, th, "--", color=line.get_color(), lw=0.8)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("eta (m)")
+    ax.set_title(title + " (dashed: A sech^2 at the measured crest time)")
+    ax.legend(fontsize=7, ncol=4)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print(f"wrote {path}")
+
+
+def flat(args, out):
+    from ispher.case import load_case
+    from ispher.waves.gauges import celerity_fit, crest
+    from ispher.waves.solitary import celerity, wave_number
+
+    case_file = ROOT / "cases" / "solitary_flat.yaml"
+    case = load_case(case_file, overrides=args.set)
+    sol = case.waves.solitary
+    A, d, g = sol.amplitude, sol.depth, float(np.linalg.norm(case.fluid.gravity))
+    c_th, k = celerity(A, d, g), wave_number(A, d)
+    if not args.no_run:
+        run(case_file, out, args.set)
+    s, data = load(out)
+    gauges = {p.name: p.x for p in case.probes if p.type == "gauge" and p.name.startswith("G") and p.name[1:].isdigit()}
+    t = data["t"]
+    print(f"status {s['status']}  steps {s['n_steps']}  wall {s['wall_time_s']:.1f} s  fluid {s['n_fluid']}  "
+          f"boundary {s['n_boundary']}  D0 = {case.particles.spacing} m  d/D0 = {d / case.particles.spacing:.1f}")
+    rows = []
+    for name, x in gauges.items():
+        # the incident crest: expected at (x - x0)/c; look within half a wave period of it
+        t_exp = (x - sol.crest_x) / c_th
+        tc, hc = crest(t, data[name], t_min=t_exp - 1.5 / (k * c_th), t_max=t_exp + 1.5 / (k * c_th))
+        rows.append((name, x, tc, hc))
+        print(f"  {name:4s} x = {x:6.3f} m  crest at {tc:7.4f} s (theory {t_exp:7.4f} s)  height {hc:.5f} m "
+              f"= {hc / A:.4f} A")
+    fit = [r for r in rows if r[1] - sol.crest_x >= 2 * d - 1e-9]
+    c_num = celerity_fit([r[1] for r in fit], [r[2] for r in fit])
+    print(f"celerity (fit over {', '.join(r[0] for r in fit)}): {c_num:.4f} m/s vs sqrt(g(d+A)) = {c_th:.4f} m/s: "
+          f"{100 * (c_num - c_th) / c_th:+.2f} %  (goal within 2 %)")
+    first, last = fit[0], rows[-1]
+    print(f"crest height at {last[0]} ({(last[1] - sol.crest_x) / d:.0f} d of travel): {last[3]:.5f} m, "
+          f"{100 * (last[3] - A) / A:+.2f} % vs A, {100 * (last[3] - first[3]) / first[3]:+.2f} % vs {first[0]}  "
+          f"(goal: loss under 5 %)")
+    theory = [(t, A / np.cosh(k * c_th * (t - r[2])) ** 2) for r in rows]
+    plot(out / "gauges.png", t, [(r[0], data[r[0]]) for r in rows], theory,
+         f"solitary wave A/d = {A / d:.2f}, D0 = {case.particles.spacing} m")
+    return case, rows
+
+
+def reflection(args, out, baseline):
+    from ispher.case import load_case
+    from ispher.waves.gauges import crest, reflected_height
+    from ispher.waves.solitary import celerity, wave_number
+
+    case_file = ROOT / "cases" / "solitary_flat.yaml"
+    sets = list(args.set) + (["waves.absorbing=[]"] if baseline else [])
+    case = load_case(case_file, overrides=sets)
+    sol = case.waves.solitary
+    A, d, g = sol.amplitude, sol.depth, float(np.linalg.norm(case.fluid.gravity))
+    c, k = celerity(A, d, g), wave_number(A, d)
+    ref = next(p for p in case.probes if p.name == "G_ref")
+    x_end = case.geometry.tank.length
+    t_inc = (ref.x - sol.crest_x) / c
+    t_back = 2 * (x_end - ref.x) / c  # to the end wall and back
+    end = t_inc + t_back + 3.0 / (k * c)
+    if not args.no_run:
+        run(case_file, out, sets + [f"time.end={end:.3f}"])
+    s, data = load(out)
+    t, eta = data["t"], data["G_ref"]
+    tc, hc = crest(t, eta, t_max=t_inc + 1.5 / (k * c))
+    # after the incident wave: its elevation has fallen to 1 % of A (k c |t - tc| = 3)
+    hr = reflected_height(t, eta, t_incident=tc, t_after=3.0 / (k * c))
+    what = "no absorbing zone (end wall)" if baseline else "absorbing zone " + ", ".join(
+        f"{z.side} L = {z.length} m beta = {z.beta} 1/m" for z in case.waves.absorbing)
+    print(f"status {s['status']}  steps {s['n_steps']}  wall {s['wall_time_s']:.1f} s  t_end {s['t_end']:.3f} s")
+    print(f"reflection at G_ref (x = {ref.x} m), {what}: incident {hc:.5f} m at {tc:.3f} s, largest later "
+          f"elevation {hr:.5f} m: {100 * hr / hc:.1f} % of the incident height (goal under 5 %)")
+    plot(out / "reflection.png", t, [("G_ref", eta)], [(t, None)], f"reflection, {what}")
+
+
+def paddle(args, out):
+    """Run in this process: a callback follows the paddle and counts fluid behind it."""
+    from ispher.case import load_case
+    from ispher.simulation import Simulation
+    from ispher.waves.gauges import crest
+    from ispher.waves.solitary import celerity, wave_number
+
+    case = load_case(ROOT / "cases" / "solitary_paddle.yaml", overrides=args.set)
+    gor = case.waves.paddle.goring
+    A, d, g = gor.amplitude, gor.depth, float(np.linalg.norm(case.fluid.gravity))
+    c, k = celerity(A, d, g), wave_number(A, d)
+    x_line = next(w for w in case.geometry.walls if w.name == case.waves.paddle.wall).points[0][0]
+    track = {"t": [], "X": [], "behind": []}
+
+    def follow(sim, _report):
+        w = sim.stepper.waves
+        P = sim.particles
+        track["t"].append(sim.t)
+        track["X"].append(w.X)
+        track["behind"].append(int(np.sum(P.x[:P.n_fluid, 0] < x_line + w.X)))
+
+    sim = Simulation(case, out_dir=out, progress=False, command="tools/validate_solitary.py --paddle")
+    res = sim.run(on_step=[follow])
+    s = res.summary
+    t = np.asarray(sim.series["t"])
+    print(f"status {s['status']}  steps {s['n_steps']}  wall {s['wall_time_s']:.1f} s  fluid {s['n_fluid']}  "
+          f"boundary {s['n_boundary']}  wall crossings {s['wall_crossings']}  "
+          f"fluid particles behind the paddle line (max over the run) {max(track['behind'])}")
+    rows = []
+    for p in case.probes:
+        if p.type != "gauge":
+            continue
+        eta = np.asarray(sim.series[p.name])
+        tc, hc = crest(t, eta)
+        rows.append((p.name, tc, hc, eta))
+        print(f"  {p.name} ({(p.x - x_line) / d:.1f} d from the paddle): crest {hc:.5f} m at {tc:.3f} s "
+              f"= {hc / A:.4f} A ({100 * (hc - A) / A:+.2f} %, goal within 5 %)")
+    theory = [(t, A / np.cosh(k * c * (t - r[1])) ** 2) for r in rows]
+    plot(out / "paddle.png", t, [(r[0], r[3]) for r in rows], theory, f"Goring paddle, target A/d = {A / d:.2f}")
+    stroke = math.sqrt(16 * A * d / 3)
+    print(f"paddle: moved {track['X'][-1]:.4f} m by t = {track['t'][-1]:.2f} s; stroke sqrt(16 A d / 3) = {stroke:.4f} m")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--out", default=None)
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--no-run", action="store_true", help="only analyse an existing --out")
+    ap.add_argument("--reflection", action="store_true")
+    ap.add_argument("--baseline", action="store_true", help="with --reflection: without the absorbing zone")
+    ap.add_argument("--paddle", action="store_true")
+    args = ap.parse_args()
+    name = "paddle" if args.paddle else ("reflection_baseline" if args.baseline else
+                                         "reflection" if args.reflection else "flat")
+    out = Path(args.out or ROOT / "out" / f"validate_solitary_{name}")
+    out.mkdir(parents=True, exist_ok=True)
+    if args.paddle:
+        paddle(args, out)
+    elif args.reflection:
+        reflection(args, out, args.baseline)
+    else:
+        flat(args, out)
+
+
+if __name__ == "__main__":
+    main()
