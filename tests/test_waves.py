@@ -247,3 +247,61 @@ def test_solitary_celerity_coarse(coarse_solitary):
     assert abs(c_num / c - 1.0) < 0.04, (c_num, c)
     assert abs(h6 / 0.03 - 1.0) < 0.15, h6
     assert crossings == 0
+
+
+def test_paddle_makes_the_target_wave_coarse():
+    """Goring paddle at D0 = d/10: crest 5 d from the paddle within 8 % of A (the validation
+    tool at d/15 gives the figure of the README); no fluid particle ever behind the paddle."""
+    from ispher.case import load_case
+    from ispher.simulation import Simulation
+    from ispher.waves.gauges import crest
+    from conftest import CASES
+
+    case = load_case(CASES / "solitary_paddle.yaml", overrides=[
+        "particles.spacing=0.015", "time.end=1.75", "waves.paddle.goring.start_ratio=0.01"])
+    behind = []
+
+    def follow(sim, _report):
+        P = sim.particles
+        behind.append(int(np.sum(P.x[:P.n_fluid, 0] < 0.1 + sim.stepper.waves.X)))
+
+    sim = Simulation(case, progress=False)
+    res = sim.run(on_step=[follow])
+    assert res.status == "ok", res.reason
+    _, h5 = crest(sim.series["t"], sim.series["G5d"])
+    assert abs(h5 / 0.03 - 1.0) < 0.08, h5
+    assert max(behind) == 0 and sim.stepper.wall_crossings == 0
+    assert 0.9 * 0.155 > sim.stepper.waves.X > 0.5 * 0.155  # most of the stroke done, not more
+
+
+def test_structure_placed_by_elevation():
+    from ispher.case import load_case
+    from ispher.case.schema import wall_polylines
+    from conftest import CASES
+
+    for h in (-0.63, 0.0, 1.26):
+        case = load_case(CASES / "solitary_runup_house.yaml", overrides=[f"geometry.structures.0.elevation={h}"])
+        pts = dict(wall_polylines(case))["house"]
+        x0, y0 = pts[0]
+        assert math.isclose(y0, 5.0 + h) and math.isclose(x0, 171.0 + 20.0 * h)  # on the 1:20 beach
+        assert math.isclose(pts[3][1], 5.0 + h + 10.0 / 20.0)  # lee toe 10 m further up the slope
+    with pytest.raises(CaseError, match=r"geometry.structures\[0\].elevation = 9.0: wall 'beach' never reaches"):
+        load_case(CASES / "solitary_runup_house.yaml", overrides=["geometry.structures.0.elevation=9"])
+
+
+@pytest.mark.parametrize("name", ["solitary_runup_house", "solitary_runup", "tsunami_bore_robertson",
+                                  "solitary_flat", "solitary_paddle"])
+def test_wave_cases_run_a_few_steps(name):
+    from ispher.case import load_case
+    from ispher.simulation import Simulation
+    from conftest import CASES
+
+    case = load_case(CASES / f"{name}.yaml")
+    depth = max(b.size[1] for b in case.geometry.fluid_blocks)
+    dt0 = 0.1 * case.time.cfl * case.particles.spacing / math.sqrt(G * depth)  # the run's first step
+    case = load_case(CASES / f"{name}.yaml", overrides=["output.format=none", f"time.end={3.5 * dt0:.6g}"])
+    sim = Simulation(case, progress=False)
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    assert res.summary["n_steps"] >= 3 and sim.stepper.wall_crossings == 0
+    assert all(np.isfinite(v[-1]) or k.startswith("R") for k, v in sim.series.items())

@@ -1,17 +1,17 @@
 """Solitary wave on a flat bed: celerity, height loss, absorbing-zone reflection, Goring paddle.
 
     python tools/validate_solitary.py [--out out/validate_solitary] [--set KEY=VALUE ...] [--no-run]
-    python tools/validate_solitary.py --reflection [--baseline]   (a longer run: the reflected wave)
+    python tools/validate_solitary.py --reflection [--baseline]   (cases/solitary_absorbing.yaml)
     python tools/validate_solitary.py --paddle                    (cases/solitary_paddle.yaml)
 
 Flat bed (cases/solitary_flat.yaml, A/d = 0.2): the crest arrival time at gauges
 G2..G10 (2 d .. 10 d from the initial crest; sub-sample parabola at the peak) gives the
 celerity by a least-squares fit, compared with c = sqrt(g (d + A)) (thesis 3.24; goal
 within 2 %); the crest height at G10 against A and against G2 (goal: loss under 5 %).
-``--reflection`` runs on until the wave has come back from the right end and reports
-the largest elevation at G_ref after the incident wave has gone, over the incident
-crest height (goal under 5 %); ``--baseline`` runs the same without the absorbing zone
-(the end wall reflects). ``--paddle``: the wave made by Goring's piston law, its height
+``--reflection`` runs cases/solitary_absorbing.yaml (a longer channel, G_ref 8 d before
+the zone) and reports the largest elevation at G_ref after the incident wave has gone
+(k c (t - t_crest) > 3) over the incident crest height (goal under 5 %); ``--baseline``
+runs the same without the absorbing zone (the end wall reflects). ``--paddle``: the wave made by Goring's piston law, its height
 at the gauge 5 d from the paddle against the target A (goal within 5 %) and its shape
 against sech^2. Writes PNGs into --out. Nothing here is tuned to pass.
 """
@@ -104,19 +104,16 @@ def reflection(args, out, baseline):
     from ispher.waves.gauges import crest, reflected_height
     from ispher.waves.solitary import celerity, wave_number
 
-    case_file = ROOT / "cases" / "solitary_flat.yaml"
+    case_file = ROOT / "cases" / "solitary_absorbing.yaml"
     sets = list(args.set) + (["waves.absorbing=[]"] if baseline else [])
     case = load_case(case_file, overrides=sets)
     sol = case.waves.solitary
     A, d, g = sol.amplitude, sol.depth, float(np.linalg.norm(case.fluid.gravity))
     c, k = celerity(A, d, g), wave_number(A, d)
     ref = next(p for p in case.probes if p.name == "G_ref")
-    x_end = case.geometry.tank.length
     t_inc = (ref.x - sol.crest_x) / c
-    t_back = 2 * (x_end - ref.x) / c  # to the end wall and back
-    end = t_inc + t_back + 3.0 / (k * c)
     if not args.no_run:
-        run(case_file, out, sets + [f"time.end={end:.3f}"])
+        run(case_file, out, sets)
     s, data = load(out)
     t, eta = data["t"], data["G_ref"]
     tc, hc = crest(t, eta, t_max=t_inc + 1.5 / (k * c))

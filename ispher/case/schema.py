@@ -30,7 +30,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
     "Physics", "PPE", "FreeSurface", "Time", "Output", "Probe", "Waves", "Solitary",
-    "Absorbing", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS",
+    "Absorbing", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS", "Structure", "structure_points",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
 
@@ -163,6 +163,26 @@ class FluidBlock(_Model):
         unit="m", allowed="each > 0")
 
 
+class Structure(_Model):
+    """A rectangular block standing on a sloping wall, e.g. the beach house of thesis 4.3.
+
+    Its outline becomes the wall ``name``: weather face (segment 0, facing -x, the side the
+    waves come from), roof (segment 1), lee face (segment 2). The weather face's toe is where
+    the wall ``on`` first reaches the elevation ``datum + elevation`` (walking along its
+    points); the lee face stands ``width`` further in +x, down to that wall.
+    """
+
+    name: str = _field(..., "Name of the structure's wall (unique among walls).", min_length=1,
+                       allowed="a non-empty name")
+    ground: str = _field(..., "Name of the wall (geometry.walls[].name) it stands on (not `on`: YAML reads that as true).", min_length=1,
+                     allowed="a wall name")
+    elevation: Real = _field(..., "Elevation of the weather-side toe above datum.", unit="m")
+    datum: Real = _field(0.0, "Reference elevation of `elevation` (e.g. the still-water level).",
+                         unit="m")
+    width: PositiveReal = _field(..., "Width of the block in x.", unit="m")
+    height: PositiveReal = _field(..., "Height of the weather face above its toe.", unit="m")
+
+
 class Geometry(_Model):
     """Walls and the initial fluid."""
 
@@ -172,6 +192,9 @@ class Geometry(_Model):
     walls: tuple[Wall, ...] = _field(
         (), "Further walls as named polylines (obstacles, beaches, structures). Walls may "
         "touch at an end point but must not cross or overlap.")
+    structures: tuple[Structure, ...] = _field(
+        (), "Blocks standing on walls (placed by elevation, see Structure); each becomes a wall "
+        "named after it.")
     fluid_blocks: tuple[FluidBlock, ...] = _field(
         ..., "Rectangles of fluid at t = 0; they must not overlap each other.",
         min_length=1, allowed="at least one block")
@@ -564,8 +587,43 @@ def _tank_points(tank: Tank) -> np.ndarray:
     return np.array([[0.0, H], [0.0, 0.0], [L, 0.0], [L, H]], dtype=float)
 
 
+def _crossing_x(points: np.ndarray, y: float) -> float | None:
+    """x where the polyline's first non-vertical segment reaching elevation y does, or None."""
+    for a, b in zip(points[:-1], points[1:]):
+        lo, hi = min(a[1], b[1]), max(a[1], b[1])
+        if lo <= y <= hi and b[1] != a[1] and b[0] != a[0]:
+            return float(a[0] + (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]))
+    return None
+
+
+def _ground_y(points: np.ndarray, x: float) -> float | None:
+    """Elevation of the polyline's first non-vertical segment above abscissa x, or None."""
+    for a, b in zip(points[:-1], points[1:]):
+        if b[0] != a[0] and min(a[0], b[0]) <= x <= max(a[0], b[0]):
+            return float(a[1] + (b[1] - a[1]) * (x - a[0]) / (b[0] - a[0]))
+    return None
+
+
+def structure_points(s: Structure, ground: np.ndarray) -> np.ndarray | str:
+    """The outline of structure ``s`` on the polyline ``ground``, or a message why there is none."""
+    y0 = s.datum + s.elevation
+    x0 = _crossing_x(ground, y0)
+    if x0 is None:
+        return (f"wall {s.ground!r} never reaches the elevation datum + elevation = {_num(y0)} m "
+                f"(its points span y = {_num(ground[:, 1].min())} .. {_num(ground[:, 1].max())} m)")
+    x1 = x0 + s.width
+    y1 = _ground_y(ground, x1)
+    if y1 is None:
+        return f"the lee face at x = {_num(x1)} m is beyond wall {s.ground!r}"
+    top = y0 + s.height
+    if y1 >= top:
+        return f"the ground at the lee face (y = {_num(y1)} m) is above the roof (y = {_num(top)} m)"
+    return np.array([[x0, y0], [x0, top], [x1, top], [x1, y1]], dtype=float)
+
+
 def wall_polylines(case: Case | Geometry) -> list[tuple[str, np.ndarray]]:
-    """Named wall polylines (each an (n, 2) float array), the tank first if there is one.
+    """Named wall polylines (each an (n, 2) float array), the tank first if there is one,
+    then geometry.walls, then the outlines of geometry.structures.
 
     The tank is ``("tank", [[0, H], [0, 0], [L, 0], [L, H]])``. Fluid lies to the left
     of each polyline's direction of travel, i.e. on the side of the normal (-dy, dx).
@@ -575,6 +633,11 @@ def wall_polylines(case: Case | Geometry) -> list[tuple[str, np.ndarray]]:
     if geo.tank is not None:
         out.append(("tank", _tank_points(geo.tank)))
     out += [(w.name, np.asarray(w.points, dtype=float)) for w in geo.walls]
+    ground = dict(out)
+    for s in geo.structures:
+        pts = structure_points(s, ground[s.ground]) if s.ground in ground else None
+        if isinstance(pts, np.ndarray):
+            out.append((s.name, pts))
     return out
 
 
@@ -933,6 +996,19 @@ def check_semantics(*, geometry: Geometry | None = None, particles: Particles | 
             if geometry.tank is not None else []
         walls += [(("geometry", "walls", i), w.name, np.asarray(w.points, dtype=float))
                   for i, w in enumerate(geometry.walls)]
+        ground = {name: P for _, name, P in walls}
+        for i, st in enumerate(geometry.structures):
+            loc = ("geometry", "structures", i)
+            if st.ground not in ground:
+                out.append((loc + ("ground",), f"= {st.ground!r}: no such wall ({', '.join(map(repr, ground))})"))
+                continue
+            pts = structure_points(st, ground[st.ground])
+            if isinstance(pts, str):
+                out.append((loc + ("elevation",), f"= {st.elevation!r}: {pts}"))
+            elif st.name in ground:
+                out.append((loc + ("name",), f"= {st.name!r}: a wall of that name exists already"))
+            else:
+                walls.append((loc, st.name, pts))
         extent = [p for _, _, p in walls] + [np.array([b.origin, np.add(b.origin, b.size)])
                                              for b in geometry.fluid_blocks]
         scale = max((float(np.max(np.abs(p))) for p in extent), default=1.0)

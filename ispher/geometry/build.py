@@ -10,6 +10,7 @@ from scipy.spatial import cKDTree
 from ..engine.kernel import kernel_norm
 from ..particles import DUMMY, FLUID, MOVING, WALL, Particles
 from .lattice import block_lattice, lattice_kernel_sum
+from ..case.schema import wall_polylines
 from .walls import WallParticles, build_walls, signed_side
 
 
@@ -44,16 +45,6 @@ class Scene:
     fluid_height: float  # tallest fluid block, m: scale of sqrt(g H) for dt and E_div
 
 
-def wall_polylines(case):
-    lines = []
-    if case.geometry.tank is not None:
-        L, H = case.geometry.tank.length, case.geometry.tank.height
-        lines.append(("tank", np.array([[0.0, H], [0.0, 0.0], [L, 0.0], [L, H]])))
-    for w in case.geometry.walls:
-        lines.append((w.name, np.asarray(w.points, float)))
-    return lines
-
-
 def build(case) -> tuple[Particles, Scene]:
     d0 = case.particles.spacing
     h = case.particles.smoothing_ratio * d0
@@ -76,14 +67,13 @@ def build(case) -> tuple[Particles, Scene]:
 
         xf = np.concatenate([xf, stack_particles(xf, amplitude=sol.amplitude, depth=sol.depth,
                                                  crest_x=sol.crest_x, bed=sol.bed, spacing=d0)])
-    # fluid particles must start on the fluid side of every wall, at least D0/4 from it
-    side = signed_side(xf, polylines)
-    bad = side < 0.25 * d0
-    if bad.any():
-        raise GeometryError(
-            f"geometry.fluid_blocks: {int(bad.sum())} fluid particles lie behind or on a wall "
-            f"(first at {tuple(np.round(xf[bad][0], 6))}); fluid must lie on the fluid (left) side of the walls"
-        )
+    # fluid particles start on the fluid side of every wall, at least D0/4 from it: the parts
+    # of a block behind a wall (under a sloping beach, inside a structure) are dropped
+    # (FluidBlock); a block entirely behind walls is an error of check_semantics
+    xf = xf[signed_side(xf, polylines) >= 0.25 * d0]
+    if len(xf) == 0:
+        raise GeometryError("geometry.fluid_blocks: every fluid particle lies behind or on a wall; "
+                            "fluid must lie on the fluid (left) side of the walls")
 
     nf, nw, nd = len(xf), len(walls.x_wall), len(walls.x_dummy)
     x = np.concatenate([xf, walls.x_wall, walls.x_dummy])
