@@ -15,7 +15,11 @@ dummy particles never change index, so a probe may keep their indices.
 * ``ForceProbe`` (thesis 4.3, PHYSICS.md "F = sum P_i D0"): ``F = sum_i P_i ds_i`` over
   the wall particles of a face, ``ds_i`` the length of the wall cell each one stands for
   (segment length / its number of cells); per unit width, N/m; on a plane face this is
-  the normal force, positive when the fluid pushes on the wall. Optionally divided by
+  the normal force, positive when the fluid pushes on the wall. A wall particle sits
+  ``D_w/2`` behind the wall line, so its pressure is carried to the line by the
+  hydrostatic Neumann gradient (the dummy-pressure rule of the step), ``P_i + rho0 g . n_i
+  D_w/2`` (never below 0 for a wet particle; dry ones, P = 0, add nothing): on a floor the
+  raw sum is ``rho0 g D_w/2`` per unit length too high. Optionally divided by
   ``rho0 |g| d^2`` (thesis 4.3).
 * ``RunupProbe``: the elevation of the highest wet point of a wall, a fluid particle
   within one D0 of the wall line on its fluid side, projected onto the line.
@@ -94,10 +98,13 @@ class ForceProbe:
     name: str
     index: np.ndarray  # global indices of the face's wall particles
     ds: np.ndarray  # length each stands for, m
+    to_line: np.ndarray  # rho0 g . n D_w/2: from the particle to the wall line, Pa
     scale: float  # 1 or 1 / (rho0 |g| d^2)
 
     def sample(self, P) -> float:
-        return float(P.p[self.index] @ self.ds) * self.scale
+        p = P.p[self.index]
+        p = np.where(p > 0.0, np.maximum(p + self.to_line, 0.0), p)
+        return float(p @ self.ds) * self.scale
 
 
 @dataclass(frozen=True)
@@ -163,7 +170,9 @@ def build_probe(pr, *, case, particles, scene):
         scale = 1.0
         if pr.normalise == "rho_g_d2":
             scale = 1.0 / (case.fluid.density * float(np.linalg.norm(case.fluid.gravity)) * pr.depth**2)
-        return ForceProbe(pr.name, P.n_fluid + mine[on], ds, scale)
+        to_line = case.fluid.density * 0.5 * scene.wall_spacing * (walls.normal[mine[on]] @ np.asarray(
+            case.fluid.gravity, float))
+        return ForceProbe(pr.name, P.n_fluid + mine[on], ds, to_line, scale)
     if pr.type == "runup":
         t = pts[1:] - pts[:-1]
         length = np.linalg.norm(t, axis=1)

@@ -10,7 +10,9 @@ per-step factor makes the damping rate depend on dt (the thesis is silent on thi
 f < 1 already at the start line (``1 - exp(-beta L_d)``): with dt ~ 1e-3 s the zone's
 entry stops the flow within tens of steps, which reflects. ``period: T`` (a departure,
 off by default) applies ``f^(dt/T)`` instead: the thesis's factor once per T seconds
-whatever dt, i.e. a relaxation ``du/dt = ln(f) u / T``.
+whatever dt, i.e. a relaxation ``du/dt = ln(f) u / T``. A long wave crossing the zone
+at speed c then keeps ``exp(-int -ln f ds / (c T)) = exp(-pi^2 / (6 beta c T))`` of its
+velocity per pass (for beta L_d >> 1), which is how T can be chosen before any run.
 """
 from __future__ import annotations
 
