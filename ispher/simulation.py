@@ -26,6 +26,8 @@ import numpy as np
 from . import __version__
 
 CHECKPOINT_NAME = "checkpoint.npz"
+#: the dt_collapse guard fires below this fraction of time.dt_max
+DT_COLLAPSE = 1e-6
 
 
 @dataclass
@@ -116,7 +118,7 @@ class Simulation:
         self.probe_names = [p.name for p in case.probes]
         self.series = {"t": [], **{n: [] for n in self.probe_names}}
         self.diag_names = ["dt", "E_den", "E_div", "ppe_iterations", "ppe_residual", "n_free_surface", "v_max",
-                           "wall_crossings"]
+                           "wall_crossings", "wall_contacts"]
         self.diag = {k: [] for k in self.diag_names}
         self.output_s = 0.0
         self.probe_s = 0.0
@@ -125,6 +127,9 @@ class Simulation:
         self.next_checkpoint = checkpoint_every if checkpoint_every else math.inf
         self.resumed_from = None
         self._stop_requested = False
+        self._warned_crossing = False
+        self._frame_t = None  # time of the last particle frame written
+        self.checkpoint_t = None  # time of the checkpoint in out_dir, if any
         if resume:
             self._restore(self.out_dir / CHECKPOINT_NAME)
 
@@ -134,8 +139,11 @@ class Simulation:
 
         save_checkpoint(self.out_dir / CHECKPOINT_NAME, particles=self.particles,
                         clock={"t": self.t, "dt": self.dt, "n_steps": self.n_steps, "next_output": self.next_output},
-                        stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0},
+                        stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0,
+                                       "wall_contacts": self.stepper.wall_contacts,
+                                       **self.stepper.resume_state()},
                         series=self.series, diag=self.diag)
+        self.checkpoint_t = self.t
 
     def _restore(self, path):
         from .checkpoint import load_checkpoint
@@ -156,11 +164,15 @@ class Simulation:
         self.next_output = float(c["next_output"])
         self.stepper.crossed[...] = ck["stepper"]["crossed"]
         self.stepper.volume0[...] = ck["stepper"]["volume0"]
+        self.stepper.wall_contacts = int(ck["stepper"].get("wall_contacts", 0))
+        if "x_ref" in ck["stepper"]:  # absent from checkpoints of earlier versions
+            self.stepper.restore_resume_state(ck["stepper"])
         self.series = {k: list(ck["series"][k]) for k in self.series}
         self.diag = {k: list(ck["diag"][k]) for k in self.diag}
         if self.checkpoint_every:
             self.next_checkpoint = (math.floor(self.t / self.checkpoint_every + 1e-9) + 1) * self.checkpoint_every
         self.resumed_from = self.t
+        self.checkpoint_t = self.t
 
     # -- sampling ------------------------------------------------------------
     def probe_values(self):
@@ -169,19 +181,36 @@ class Simulation:
     def point_data(self):
         P = self.particles
         return {"pressure": P.p, "velocity": P.u, "density": P.rho, "kind": P.kind.astype(np.int32),
-                "free_surface": P.free_surface.astype(np.int32), "id": P.id}
+                "free_surface": P.free_surface.astype(np.int32), "id": P.id, **self.error_fields()}
+
+    def error_fields(self):
+        """Where the errors of E_den and E_div sit (thesis 5.5.2): per particle
+        ``density_error = (rho - rho0) / rho0`` (summation density) and ``divergence`` = div u
+        (1/s), by the operators of the after-correction diagnostics; 0 on dummy particles."""
+        from .engine.operators import density_and_divergence
+
+        P, st = self.particles, self.stepper
+        nc = P.n_centre
+        offsets, indices = st._list_for(P.x)
+        rho, div = density_and_divergence(P.x, P.u, P.mass, nc, offsets, indices, st.h, st.norm)
+        density_error = np.zeros(P.n)
+        divergence = np.zeros(P.n)
+        density_error[:nc] = (rho - st.rho0) / st.rho0
+        divergence[:nc] = div
+        return {"density_error": density_error, "divergence": divergence}
 
     def write_frame(self, writers):
         t0 = time.perf_counter()
         for w in writers:
             w.write(self.t, self.particles.x, self.point_data())
+        self._frame_t = self.t
         self.output_s += time.perf_counter() - t0
 
     # -- the run -------------------------------------------------------------
     def run(self, *, on_step=()) -> RunResult:
         """Run to ``time.end``. ``on_step`` callables get ``(simulation, report)`` after every committed step."""
         from .io import ProbeCsvWriter, build_summary, make_particle_writers, write_summary, write_text_atomic
-        from .step import SimulationFailed
+        from .guards import SimulationFailed
 
         case = self.case
         wall0 = time.perf_counter()
@@ -213,7 +242,7 @@ class Simulation:
             while self.t < case.time.end - 1e-12:
                 if self._stop_requested:
                     raise KeyboardInterrupt
-                dt = min(self.dt, case.time.end - self.t)
+                dt = self._step_to_end(self.dt, case.time.end - self.t)
                 if self.stepper.waves is not None:
                     self.stepper.waves.before_step(self.t, dt)  # the paddle moves to X(t + dt)
                 report = self.stepper.advance(dt)
@@ -231,10 +260,18 @@ class Simulation:
                         self.next_output += case.output.interval
                 self.stepper.maybe_resort()
                 self.dt = self._next_dt(dt, report.v_max)
-                if self.dt < 1e-6 * self.dt_max:
-                    raise SimulationFailed("dt_collapse", f"the time step collapsed to {self.dt:.3e} s "
-                                           f"(dt_max {self.dt_max:.3e} s) at t = {self.t:.4f} s: the flow "
-                                           f"velocity {report.v_max:.3g} m/s is unphysical")
+                if self.dt < DT_COLLAPSE * self.dt_max:
+                    raise SimulationFailed(
+                        "dt_collapse", f"the time step collapsed to {self.dt:.3e} s, below {DT_COLLAPSE:g} "
+                        f"time.dt_max = {DT_COLLAPSE * self.dt_max:.3e} s, with a fluid speed of "
+                        f"{report.v_max:.3g} m/s. Try a smaller time.cfl or ppe.alpha closer to 0, or set "
+                        "guards.max_speed to the fastest physical speed of the case so that the run stops "
+                        "when the flow first becomes unphysical.")
+                if report.new_crossings and not self._warned_crossing:
+                    self._warned_crossing = True
+                    print(f"ispher: warning: {report.new_crossings} fluid particles crossed a wall at "
+                          f"t = {self.t:.5f} s (guards.wall_crossing: warn; the count is summary.json "
+                          "wall_crossings)", file=sys.stderr)
                 self.progress.update(t=self.t, dt=dt, step=self.n_steps, iters=report.ppe_iterations)
                 if self.out_dir is not None and self.t >= self.next_checkpoint - 1e-12:
                     self.save_checkpoint()
@@ -250,7 +287,7 @@ class Simulation:
         finally:
             self._restore_interrupt_handler(previous_handler)
             self.progress.close()
-            if status == "failed" and guard != "interrupted" and writers:
+            if status == "failed" and guard != "interrupted" and writers and self._frame_t != self.t:
                 self.write_frame(writers)  # the last good state (the failed step was never committed)
             for w in writers:
                 w.close()
@@ -272,8 +309,10 @@ class Simulation:
             t_end=self.t, wall_time_s=wall, probes={k: np.asarray(v) for k, v in self.series.items()},
             diagnostics=diag_max, wall_crossings=self.stepper.wall_crossings, timing=timing,
             extra={"case": case.name, "ispher_version": __version__, "guard": guard,
-                   "resumed_from": self.resumed_from,
+                   "wall_contacts": self.stepper.wall_contacts,
+                   "resumed_from": self.resumed_from, "checkpoint_t": self.checkpoint_t,
                    "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
+                   "alpha_source": case.ppe.alpha_source,
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),
                    "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0})
@@ -303,6 +342,18 @@ class Simulation:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
 
+    @staticmethod
+    def _step_to_end(dt, remaining):
+        """``dt``, or when fewer than two steps remain, equal steps that land on the end time.
+
+        A last step much shorter than the others is avoided: the density source scales as
+        ``1/dt^2``, and a sliver of a step turns a round-off density error into a pressure
+        kick (measured: a tank at rest got a 3x velocity jump from a 1e-6 s last step).
+        """
+        if remaining <= 2.0 * dt:
+            return remaining / math.ceil(remaining / dt - 1e-9)
+        return dt
+
     def _next_dt(self, dt, v_max):
         """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits."""
         limit = min(self.cfl * self.case.particles.spacing / v_max if v_max > 0 else math.inf, self.dt_viscous)
@@ -321,7 +372,7 @@ class Simulation:
 
     def _record_diag(self, diag_csv, dt, r):
         row = [dt, r.E_den, r.E_div, r.ppe_iterations, r.ppe_residual, r.n_free_surface, r.v_max,
-               self.stepper.wall_crossings]
+               self.stepper.wall_crossings, r.wall_contacts]
         for k, v in zip(self.diag_names, row):
             self.diag[k].append(v)
         if diag_csv is not None:

@@ -70,17 +70,11 @@ import scipy.sparse as sp
 from .engine import operators as ops
 from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
+from .engine.turbulence import sps_acceleration
+from .guards import SimulationFailed, StateGuard
 from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
 from .ppe.solver import PPESolver
 from .waves import runtime_waves
-
-
-class SimulationFailed(RuntimeError):
-    """A guard fired: the state can no longer be trusted. ``guard`` names which one."""
-
-    def __init__(self, guard: str, message: str):
-        super().__init__(message)
-        self.guard = guard
 
 
 @dataclass
@@ -94,6 +88,7 @@ class StepReport:
     E_div: float
     v_max: float
     new_crossings: int
+    wall_contacts: int = 0
 
 
 @dataclass
@@ -201,6 +196,7 @@ class ISPHStep:
         self.g = np.asarray(case.fluid.gravity, float)
         self.nu = case.fluid.viscosity
         self.viscous = case.physics.viscosity == "laminar" and self.nu > 0.0
+        self.turbulence = case.physics.turbulence  # SPS (thesis 3.7); None: off
         self.no_slip = bool(case.boundaries.no_slip)
         self.alpha = float(case.ppe.alpha)
         self.compression_only = case.ppe.density_source == "compression"
@@ -209,8 +205,12 @@ class ISPHStep:
         self.skin = self.SKIN * scene.spacing
         self.cutoff = 2.0 * self.h + self.skin
         self.stop_on_ppe_failure = case.ppe.on_failure == "stop"
+        self.guard = StateGuard.from_case(case, scene)
+        self.contact_distance = case.boundaries.contact_distance * scene.spacing
+        self.wall_contacts = 0
         self.solver = PPESolver(tol=case.ppe.tol, max_iter=case.ppe.max_iter,
-                                preconditioner=case.ppe.preconditioner)
+                                preconditioner=case.ppe.preconditioner, reuse_steps=case.ppe.amg_reuse_steps,
+                                rebuild_ratio=case.ppe.amg_rebuild_ratio)
         self.timer = PhaseTimer()
         for name, value, allowed in (("GRADIENT", self.GRADIENT, ("renormalised", "symmetric")),
                                      ("FREE_SURFACE", self.FREE_SURFACE, ("ghost", "dirichlet")),
@@ -234,6 +234,7 @@ class ISPHStep:
         self._nlist = None
         self._rebuilds = 0
         self.last_solve = None
+        self.last_system = None
         # waves (issue 4): paddle motion, accelerating-wall dummies, absorbing zones; None without them
         self.waves = runtime_waves(case, particles, scene)
 
@@ -254,6 +255,21 @@ class ISPHStep:
         self._rebuilds += 1
         self.timer.add("neighbours", t0)
         return self._nlist
+
+    def resume_state(self) -> dict:
+        """What a checkpoint needs to rebuild the neighbour list and the reused PPE hierarchy
+        exactly as they stand, so that a resumed run sums over neighbours in the same order,
+        preconditions with the same hierarchy and repeats the uninterrupted run."""
+        x_ref = self._x_ref if self._nlist is not None else np.zeros((0, 2))
+        return {"x_ref": x_ref, "rebuilds": self._rebuilds, **self.solver.reuse_state()}
+
+    def restore_resume_state(self, state) -> None:
+        x_ref = np.asarray(state["x_ref"], float)
+        self._rebuilds = int(state["rebuilds"])
+        self._nlist = build_neighbour_list(x_ref, self.P.n_centre, self.cutoff) if x_ref.size else None
+        self._x_ref = x_ref.copy() if x_ref.size else None
+        if "ppe_counters" in state:
+            self.solver.restore_reuse_state(state)
 
     def maybe_resort(self):
         """Sort the fluid block by cell for memory locality (call between steps)."""
@@ -282,6 +298,10 @@ class ISPHStep:
         if self.viscous:
             acc += ops.laminar_viscosity(x, u, P.rho, P.mass, nf, nc, offsets, indices, h, norm,
                                          self.nu, self.eta2, self.no_slip)
+        if self.turbulence:
+            sps = self.turbulence
+            acc += sps_acceleration(x, u, self.volume0, nf, nc, offsets, indices, h, norm, sps.cs, sps.ci,
+                                    sps.mixing_length_ratio * self.scene.spacing)
         u_star = u.copy()
         u_star[:nf] += acc * dt
         x_star = x.copy()
@@ -331,38 +351,40 @@ class ISPHStep:
         dirichlet = sf["dirichlet"].copy()
         passes = self.SURFACE_CLAMP_PASSES if self.FREE_SURFACE == "ghost" else 0
         for attempt in range(passes + 1):
-            unknown = np.flatnonzero(~dirichlet & ~skip[:nc])
-            row_of = np.full(nc, -1, np.int64)
-            row_of[unknown] = np.arange(unknown.size)
-            rhs = -self.volume0[:nc][unknown] * source[unknown]
+            # one row per centre (a fixed layout, so the multigrid hierarchy can be reused);
+            # Dirichlet and dry rows are identity rows with a zero right-hand side
+            active = ~dirichlet & ~skip[:nc]
+            row_of = np.where(active, np.arange(nc), -1)
+            rhs = np.where(active, -self.volume0[:nc] * source, 0.0)
             indptr, cols, vals, anchor = assemble_ppe_matrix(
                 x=x_star, volume=self.volume0, n_centre=nc, offsets=offsets, indices=indices, row_of=row_of,
-                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip)
+                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip, full=True)
             pinned = unanchored_rows(indptr, cols, anchor)
             if pinned.size:
                 pin_rows(indptr, cols, vals, rhs, pinned)
-            A = sp.csr_matrix((vals, cols, indptr.astype(np.int32)), shape=(unknown.size, unknown.size))
+            A = sp.csr_matrix((vals, cols, indptr.astype(np.int32)), shape=(nc, nc))
             t0 = self.timer.add("ppe_assembly", t0)
-            res = self.solver(A, rhs, x0=P.p[unknown])
+            res = self.solver(A, rhs, x0=np.where(active, P.p[:nc], 0.0), same_step=attempt > 0)
             self.timer.seconds["amg_setup"] += res.setup_s
             self.timer.seconds["cg_solve"] += res.solve_s
             t0 = time.perf_counter()
             if attempt == passes:
                 break
             # a free surface cannot pull: surface particles with P < 0 become Dirichlet, solve again
-            neg = unknown[(res.p < 0.0) & surface[unknown]]
+            neg = np.flatnonzero((res.p < 0.0) & surface[:nc] & active)
             if neg.size == 0:
                 break
             dirichlet[neg] = True
         self.last_solve = res
+        self.last_system = (A, rhs)  # the final PPE of the step (benchmarks re-solve it fresh)
         if not res.converged and self.stop_on_ppe_failure:
             raise SimulationFailed(
                 "ppe_not_converged",
                 f"the PPE solve did not converge: {res.iterations} iterations, relative residual "
-                f"{res.residual:.3e} > ppe.tol = {self.solver.tol:g} ({unknown.size} unknowns, dt = {dt:.3e} s). "
+                f"{res.residual:.3e} > ppe.tol = {self.solver.tol:g} ({int(active.sum())} unknowns, dt = {dt:.3e} s). "
                 "Try a smaller time.cfl, a larger ppe.max_iter, or another ppe.preconditioner.")
         p_new = np.zeros(n)
-        p_new[unknown] = res.p
+        p_new[:nc] = np.where(active, res.p, 0.0)
         self._dummy_pressure(p_new, x)
 
         # 4. correction at r*, 5. move
@@ -375,12 +397,21 @@ class ISPHStep:
         x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
         t0 = self.timer.add("operators", t0)
 
+        self.guard.check_state(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt)
         offsets, indices = self._list_for(x_new)
         if self.shift > 0.0 or self.SHIFT_VELOCITY > 0.0:
             t0 = time.perf_counter()
             x_new[:nf] += self._shift(x_new, u_new, dt, offsets, indices, sf, surface[:nf])
             offsets, indices = self._list_for(x_new)
             self.timer.add("operators", t0)
+
+        n_contact = 0
+        if self.contact_distance > 0.0:
+            hit = ops.wall_contact(x_new, u_new, nf, offsets, indices, P.wall_of, P.wall_normal,
+                                   0.5 * self.scene.wall_spacing, self.contact_distance)
+            n_contact = int(hit.sum())
+            if n_contact:
+                offsets, indices = self._list_for(x_new)
 
         # after-correction diagnostics at r^{t+1} (thesis eq. 4.2, 5.2, 5.3)
         t0 = time.perf_counter()
@@ -390,12 +421,12 @@ class ISPHStep:
         E_den = float(np.abs(rho_new[:nf][inner] - rho0).sum() / (rho0 * n_inner)) if n_inner else 0.0
         E_div = float(np.abs(div_new[:nf][inner]).sum() / n_inner) if n_inner else 0.0
         side = ops.nearest_boundary_side(x_new, nf, nc, offsets, indices, P.wall_of, P.wall_normal)
-        behind = P.id[:nf][side < 0.0]
-        new_cross = int((~self.crossed[behind]).sum())
-        self.crossed[behind] = True
+        crossing = np.flatnonzero((side < 0.0) & ~self.crossed[P.id[:nf]])  # fluid rows, newly behind a wall
         t0 = self.timer.add("operators", t0)
 
-        self._check_state(x_new, u_new, p_new, dt)
+        self.guard.check(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt, crossing=crossing)
+        self.crossed[P.id[:nf][crossing]] = True
+        new_cross = int(crossing.size)
 
         # commit (only a state that passed the guards replaces the last good one)
         P.x[:nf] = x_new[:nf]
@@ -403,9 +434,10 @@ class ISPHStep:
         P.p[:] = p_new
         P.rho[:nc] = rho_new
         P.free_surface[:nc] = surface
+        self.wall_contacts += n_contact
         v_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])))) if nf else 0.0
-        return StepReport(res.iterations, res.residual, res.converged, int(unknown.size),
-                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross)
+        return StepReport(res.iterations, res.residual, res.converged, int(active.sum()),
+                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross, n_contact)
 
     # -- pieces of the step -----------------------------------------------
     def _surface_model(self, x, offsets, indices, surface):
@@ -540,25 +572,6 @@ class ISPHStep:
             dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], vtang, nf, offsets, indices,
                                          self.hs, self.norm_s, c, cap)
         return dr
-
-    def _check_state(self, x_new, u_new, p_new, dt):
-        nf = self.P.n_fluid
-        for name, arr in (("position", x_new[:nf]), ("velocity", u_new[:nf]), ("pressure", p_new)):
-            bad = ~np.isfinite(arr)
-            if bad.any():
-                rows = np.flatnonzero(bad.reshape(len(arr), -1).any(axis=1))
-                raise SimulationFailed(
-                    "non_finite",
-                    f"{rows.size} particles have a non-finite {name} (first: particle id {int(self.P.id[rows[0]])}, "
-                    f"dt = {dt:.3e} s). Try a smaller time.cfl or ppe.alpha closer to 0.")
-        lo, hi = self.scene.domain_lo, self.scene.domain_hi
-        out = np.flatnonzero(((x_new[:nf] < lo) | (x_new[:nf] > hi)).any(axis=1))
-        if out.size:
-            raise SimulationFailed(
-                "left_domain",
-                f"{out.size} fluid particles left the domain [{lo[0]:.3g}, {hi[0]:.3g}] x [{lo[1]:.3g}, {hi[1]:.3g}] m "
-                f"(first: id {int(self.P.id[out[0]])} at {tuple(np.round(x_new[out[0]], 4))}). "
-                "Particles escaping usually means a wall was crossed: try a smaller time.cfl or more boundaries.dummy_layers.")
 
     @property
     def wall_crossings(self) -> int:

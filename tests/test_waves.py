@@ -309,3 +309,32 @@ def test_wave_cases_run_a_few_steps(name):
     assert res.status == "ok", res.reason
     assert res.summary["n_steps"] >= 3 and sim.stepper.wall_crossings == 0
     assert all(np.isfinite(v[-1]) or k.startswith("R") for k, v in sim.series.items())
+
+
+def test_series_paddle_moves_its_particles(tmp_path):
+    """A CSV-driven paddle: after the run its wall and dummy particles (kind 3) stand at
+    x0 + X(t) and move at V(t) of the spline; the other boundary particles have not moved."""
+    from ispher.case import load_case
+    from ispher.particles import MOVING
+    from ispher.simulation import Simulation
+    from ispher.waves.paddle import SeriesMotion
+    from conftest import CASES
+
+    csv = tmp_path / "paddle.csv"
+    ts = np.linspace(0.0, 1.0, 101)
+    csv.write_text("t,displacement\n" + "\n".join(f"{t:.3f},{0.02 * math.sin(2 * math.pi * t):.8f}" for t in ts))
+    case = load_case(CASES / "solitary_paddle.yaml", overrides=[
+        "particles.spacing=0.02", "time.end=0.05", "waves.paddle.goring=null", f"waves.paddle.series.file={csv}"])
+    sim = Simulation(case, progress=False)
+    P = sim.particles
+    moving = np.flatnonzero(P.kind == MOVING)
+    still = np.flatnonzero(P.kind[P.n_fluid:] != MOVING) + P.n_fluid
+    x0, xs0 = P.x[moving].copy(), P.x[still].copy()
+    assert moving.size > 0 and np.all(x0[:, 0] < 0.1)  # wall + dummies behind the line x = 0.1
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    X, V, _ = SeriesMotion(str(csv))(sim.t)
+    np.testing.assert_allclose(P.x[moving, 0] - x0[:, 0], X, atol=1e-12)
+    np.testing.assert_allclose(P.u[moving, 0], V, atol=1e-12)
+    np.testing.assert_array_equal(P.x[still], xs0)
+    assert X > 0.005 and sim.stepper.wall_crossings == 0

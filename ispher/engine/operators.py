@@ -12,7 +12,7 @@ set: the dry boundary particles above a free surface, which stand for air (see
 """
 import numpy as np
 
-from .jit import jit_parallel, prange
+from .jit import jit, jit_parallel, prange
 from .kernel import dwdr_cubic, w_cubic
 
 
@@ -143,6 +143,24 @@ def symmetric_pressure_gradient(x, p, mass, rho0, n_fluid, offsets, indices, h, 
     return g
 
 
+@jit
+def _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of):
+    """The wall particle of the boundary particle nearest to fluid particle ``a`` (-1: none in range)."""
+    best = np.inf
+    wbest = -1
+    for k in range(offsets[a], offsets[a + 1]):
+        b = indices[k]
+        if b < n_fluid:
+            continue
+        dx = x[a, 0] - x[b, 0]
+        dy = x[a, 1] - x[b, 1]
+        d2 = dx * dx + dy * dy
+        if d2 < best:
+            best = d2
+            wbest = wall_of[b - n_fluid]
+    return wbest
+
+
 @jit_parallel
 def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_normal):
     """Signed distance of every fluid particle from the wall line at its nearest boundary particle.
@@ -154,22 +172,43 @@ def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_
     """
     side = np.full(n_fluid, np.inf)
     for a in prange(n_fluid):
-        best = np.inf
-        wbest = -1
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if b < n_fluid:
-                continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            d2 = dx * dx + dy * dy
-            if d2 < best:
-                best = d2
-                wbest = wall_of[b - n_fluid]
+        wbest = _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of)
         if wbest >= 0:
             w = wbest - n_fluid
             side[a] = (x[a, 0] - x[wbest, 0]) * wall_normal[w, 0] + (x[a, 1] - x[wbest, 1]) * wall_normal[w, 1]
     return side
+
+
+@jit_parallel
+def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, line_offset, min_distance):
+    """Put fluid particles closer than ``min_distance`` to a wall line back at that distance.
+
+    The wall line lies ``line_offset`` (half the wall spacing) in front of the wall
+    particles; the distance is measured along the normal of the nearest boundary
+    particle's wall particle (as :func:`nearest_boundary_side`). A corrected particle
+    also loses its velocity component into the wall (fixed walls). Returns a flag per
+    fluid particle (1 = corrected). Not a physical model: a last-resort contact that
+    keeps a particle which the pressure did not stop from tunnelling through the dummy
+    layers (a pure divergence-free source, alpha = 0, has nothing that restores positions).
+    """
+    hit = np.zeros(n_fluid, np.int8)
+    for a in prange(n_fluid):
+        wbest = _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of)
+        if wbest < 0:
+            continue
+        w = wbest - n_fluid
+        nx = wall_normal[w, 0]
+        ny = wall_normal[w, 1]
+        dist = (x[a, 0] - x[wbest, 0]) * nx + (x[a, 1] - x[wbest, 1]) * ny - line_offset
+        if dist < min_distance:
+            x[a, 0] += (min_distance - dist) * nx
+            x[a, 1] += (min_distance - dist) * ny
+            un = u[a, 0] * nx + u[a, 1] * ny
+            if un < 0.0:
+                u[a, 0] -= un * nx
+                u[a, 1] -= un * ny
+            hit[a] = 1
+    return hit
 
 
 @jit_parallel
@@ -275,6 +314,10 @@ def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
     return sh, gs
 
 
+#: smallest eigenvalue of the gradient-correction moment matrix, as a fraction of the largest
+MIN_EIGEN_RATIO = 0.1
+
+
 @jit_parallel
 def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, indices, h, norm, t_ghost, r_ghost):
     """Kernel-gradient-corrected difference gradient (Bonet & Lok 1999) with free-surface ghosts.
@@ -287,8 +330,10 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
     of the cubic spline at h = 1.3 D0 (a square lattice at rest under pressure is unstable).
     The ghost terms fill the support missing beyond a free surface with the linear
     extrapolation of ``P_a`` to ``P = 0`` on the surface (see ``ISPHStep._surface_model``).
-    A near-singular moment matrix (isolated particles) falls back to the plain sum.
-    Returns ``grad P / rho0``.
+    An ill-conditioned moment matrix (spray: a one-sided or nearly collinear support) has
+    its small eigenvalue lifted to ``MIN_EIGEN_RATIO`` of the large one, so the correction
+    amplifies by at most 1/MIN_EIGEN_RATIO (before: any det > 1e-3 tr^2 passed, and a
+    droplet landing on the bulk was measured leaving at 22 m/s). Returns ``grad P / rho0``.
     """
     g = np.zeros((n_fluid, 2))
     for a in prange(n_fluid):
@@ -315,8 +360,17 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
             tyy -= f * dy * dy
         gx += p[a] * r_ghost[a, 0]
         gy += p[a] * r_ghost[a, 1]
+        # the moment matrix is positive semi-definite; with a one-sided or nearly collinear
+        # support (spray) its small eigenvalue would amplify the sum without bound: it is
+        # lifted to MIN_EIGEN_RATIO of the large one (no change where the support is complete)
+        half = 0.5 * (txx + tyy)
+        root = np.sqrt(max(half * half - (txx * tyy - txy * txy), 0.0))
+        lam_max = half + root
+        lift = max(MIN_EIGEN_RATIO * lam_max - (half - root), 0.0)
+        txx += lift
+        tyy += lift
         det = txx * tyy - txy * txy
-        if det > 1e-3 * (txx * txx + tyy * tyy):
+        if lam_max > 0.0 and det > 0.0:
             g[a, 0] = (tyy * gx - txy * gy) / det / rho0
             g[a, 1] = (txx * gy - txy * gx) / det / rho0
         else:

@@ -31,13 +31,27 @@ from ..engine.jit import jit, jit_parallel, prange
 from ..engine.kernel import dwdr_cubic
 
 
+@jit
+def pair_coefficient(x, volume, a, b, h, norm, eta2, rho0):
+    """``k_ab = -2 V_a V_b F_ab / rho0 >= 0`` of the volume-weighted Shao-Lo Laplacian (0 outside 2h)."""
+    dx = x[a, 0] - x[b, 0]
+    dy = x[a, 1] - x[b, 1]
+    r2 = dx * dx + dy * dy
+    if r2 >= 4.0 * h * h or r2 <= 0.0:
+        return 0.0
+    r = np.sqrt(r2)
+    return -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
+
+
 @jit_parallel
-def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip):
-    n_rows = 0
-    for a in range(n_centre):
-        if row_of[a] >= 0:
-            n_rows += 1
-    counts = np.zeros(n_rows, np.int64)
+def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip, full):
+    n_rows = n_centre
+    if not full:
+        n_rows = 0
+        for a in range(n_centre):
+            if row_of[a] >= 0:
+                n_rows += 1
+    counts = np.ones(n_rows, np.int64)
     for a in prange(n_centre):
         ra = row_of[a]
         if ra < 0:
@@ -49,22 +63,26 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip):
                 continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            if dx * dx + dy * dy < support2:
+            r2 = dx * dx + dy * dy
+            if 0.0 < r2 < support2:  # the pairs pair_coefficient keeps
                 k += 1
         counts[ra] = k
     return counts
 
 
 @jit_parallel
-def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip):
+def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip, full):
     nnz = indptr[indptr.shape[0] - 1]
     cols = np.empty(nnz, np.int32)
     vals = np.empty(nnz)
     anchor = np.zeros(indptr.shape[0] - 1)
-    support2 = 4.0 * h * h
     for a in prange(n_centre):
         ra = row_of[a]
         if ra < 0:
+            if full:  # an identity row keeps the layout fixed (P = 0, right-hand side 0)
+                cols[indptr[a]] = a
+                vals[indptr[a]] = 1.0
+                anchor[a] = 1.0
             continue
         start = indptr[ra]
         k = start + 1
@@ -74,13 +92,9 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
             b = indices[j]
             if b >= n_centre or skip[b]:
                 continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r2 = dx * dx + dy * dy
-            if r2 >= support2 or r2 <= 0.0:
+            kab = pair_coefficient(x, volume, a, b, h, norm, eta2, rho0)
+            if kab == 0.0:
                 continue
-            r = np.sqrt(r2)
-            kab = -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
             diag += kab
             rb = row_of[b]
             if rb >= 0:
@@ -111,23 +125,29 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
 
 
 def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, extra_diag=None,
-                        skip=None):
+                        skip=None, full=False):
     """CSR arrays ``(indptr, cols, vals)`` of M and the Dirichlet weight of each row.
 
     ``row_of[a]`` is the unknown index of centre ``a`` (rows numbered in centre
     order), or -1 for a Dirichlet (free-surface) particle. ``extra_diag`` (per centre,
     default 0): free-surface ghost weight added to the diagonal; ``skip`` (per particle,
     default none): neighbours left out of the Laplacian.
+
+    ``full=True``: one row per centre whatever its role (``row_of[a]`` must then be ``a``
+    or -1); the rows of Dirichlet and skipped centres are identity rows (with a zero
+    right-hand side their solution is P = 0, and they decouple from the rest because no
+    other row has them as a column). The matrix keeps its size and layout from step to
+    step, so a multigrid hierarchy built for one step preconditions the next ones.
     """
     if skip is None:
         skip = np.zeros(x.shape[0], np.bool_)
     if extra_diag is None:
         extra_diag = np.zeros(n_centre)
-    counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h, skip)
+    counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h, skip, full)
     indptr = np.zeros(counts.shape[0] + 1, np.int64)
     np.cumsum(counts, out=indptr[1:])
     cols, vals, anchor = _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr,
-                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip)
+                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip, full)
     return indptr, cols, vals, anchor
 
 
@@ -139,7 +159,6 @@ def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2
     ghost terms (used for the hydrostatic balance of the PPE source).
     """
     out = np.zeros(n_centre)
-    support2 = 4.0 * h * h
     for a in prange(n_centre):
         if skip[a]:
             continue
@@ -148,15 +167,24 @@ def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2
             b = indices[j]
             if b >= n_centre or skip[b]:
                 continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r2 = dx * dx + dy * dy
-            if r2 >= support2 or r2 <= 0.0:
-                continue
-            r = np.sqrt(r2)
-            acc += -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0 * (f[a] - f[b])
+            acc += pair_coefficient(x, volume, a, b, h, norm, eta2, rho0) * (f[a] - f[b])
         out[a] = acc
     return out
+
+
+@jit
+def _flood(indptr, cols, seen, queue, tail):
+    """Breadth-first search of the matrix graph from the ``queue[:tail]`` rows, marking ``seen``."""
+    head = 0
+    while head < tail:
+        i = queue[head]
+        head += 1
+        for k in range(indptr[i], indptr[i + 1]):
+            j = cols[k]
+            if not seen[j]:
+                seen[j] = True
+                queue[tail] = j
+                tail += 1
 
 
 @jit
@@ -168,40 +196,21 @@ def unanchored_rows(indptr, cols, anchor):
     n = indptr.shape[0] - 1
     seen = np.zeros(n, np.bool_)
     queue = np.empty(n, np.int64)
-    head = 0
     tail = 0
     for i in range(n):
         if anchor[i] > 0.0:
             seen[i] = True
             queue[tail] = i
             tail += 1
-    while head < tail:
-        i = queue[head]
-        head += 1
-        for k in range(indptr[i], indptr[i + 1]):
-            j = cols[k]
-            if not seen[j]:
-                seen[j] = True
-                queue[tail] = j
-                tail += 1
+    _flood(indptr, cols, seen, queue, tail)
     reps = []
     for s in range(n):
         if seen[s]:
             continue
         reps.append(s)
         seen[s] = True
-        head = tail = 0
-        queue[tail] = s
-        tail += 1
-        while head < tail:
-            i = queue[head]
-            head += 1
-            for k in range(indptr[i], indptr[i + 1]):
-                j = cols[k]
-                if not seen[j]:
-                    seen[j] = True
-                    queue[tail] = j
-                    tail += 1
+        queue[0] = s
+        _flood(indptr, cols, seen, queue, 1)
     out = np.empty(len(reps), np.int64)
     for i in range(len(reps)):
         out[i] = reps[i]
