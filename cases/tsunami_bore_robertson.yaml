@@ -7,6 +7,11 @@
 #   - reef flat from x = 54.22 m to the vertical wall at x = 83 m, with 0.30 m of standing
 #     water (2.66 - 2.36); wall and wave-maker tops at y = 5 m;
 #   - initial crest at x = 20 m (eta at the wave maker 1.3 % of H for H = 0.532 m).
+# Note: 2.66 m is 30.2 D0 at D0 = 0.088 m; the lattice fills whole rows, so the still water
+# stands at 2.64 m, and the reef (2.36 m, off the lattice) keeps 3 rows: G_reef reads
+# -0.036 m at rest (0.264 m of water instead of 0.30 m). At D0 = 0.1 m the still water
+# stands at 2.7 m. The thesis does not say how it rounded; choose D0 (or the reef height)
+# so that both are whole rows to avoid this.
 # Small wave (default): H = 0.532 m, D0 = 0.088 m (about 15 400 fluid particles).
 # Large wave: --set waves.solitary.amplitude=1.064 --set particles.spacing=0.1
 # alpha: the thesis compares alpha = 1 (+55-60 % peak force) and alpha = 0 (-65-70 %)

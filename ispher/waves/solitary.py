@@ -33,18 +33,21 @@ def stack_particles(x_fluid: np.ndarray, *, amplitude: float, depth: float, cres
                     bed: float, spacing: float) -> np.ndarray:
     """New particle centres piled on the top row of the still water (thesis 3.6.3, fig. 3.6).
 
-    The still-water lattice's top row sits at ``bed + depth - D0/2``; above each of its
-    particles ``round(eta(x) / D0)`` particles are added at ``bed + depth + (j + 1/2) D0``,
-    so each column holds the volume of the sech^2 profile to within half a particle
-    (Monaghan & Kos 1999; Shao & Lo 2003).
+    The still-water lattice's top row sits near ``bed + depth - D0/2`` (exactly there when
+    the depth is a multiple of D0; a block's height is rounded to whole rows otherwise);
+    above each of its particles ``round(eta(x) / D0)`` particles are added at
+    ``y_top + (j + 1) D0``, continuing the lattice, so each column holds the volume of the
+    sech^2 profile to within half a particle (Monaghan & Kos 1999; Shao & Lo 2003).
     """
     level = bed + depth
-    top = x_fluid[np.abs(x_fluid[:, 1] - (level - 0.5 * spacing)) < 0.25 * spacing]
+    rows = np.unique(np.round(x_fluid[:, 1] / (0.01 * spacing)))  # lattice rows, to D0/100
+    y_top = 0.01 * spacing * rows[np.argmin(np.abs(0.01 * spacing * rows - (level - 0.5 * spacing)))]
+    top = x_fluid[np.abs(x_fluid[:, 1] - y_top) < 0.25 * spacing]
     eta = elevation(top[:, 0], amplitude=amplitude, depth=depth, crest_x=crest_x)
     count = np.rint(eta / spacing).astype(np.int64)
     xs = np.repeat(top[:, 0], count)
     j = np.concatenate([np.arange(c) for c in count]) if count.size else np.zeros(0)
-    return np.column_stack([xs, level + (j + 0.5) * spacing])
+    return np.column_stack([xs, y_top + (j + 1.0) * spacing])
 
 
 def initial_velocity(x: np.ndarray, *, amplitude: float, depth: float, crest_x: float, bed: float,
