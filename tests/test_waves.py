@@ -289,13 +289,29 @@ def test_structure_placed_by_elevation():
         x0, y0 = pts[0]
         assert math.isclose(y0, 5.0 + h) and math.isclose(x0, 171.0 + 20.0 * h)  # on the 1:20 beach
         assert math.isclose(pts[3][1], 5.0 + h + 10.0 / 20.0)  # lee toe 10 m further up the slope
+    from ispher.geometry.build import build
+
+    P, _ = build(case := load_case(CASES / "solitary_runup_house.yaml",
+                                   overrides=["geometry.structures.0.elevation=-0.63"]))
+    pts = dict(wall_polylines(case))["house"]
+    x = P.x[:P.n_fluid]
+    inside = (x[:, 0] > pts[0, 0]) & (x[:, 0] < pts[2, 0]) & (x[:, 1] < pts[1, 1])
+    assert not inside.any()  # the house stands in the water at -R/4: none of it is left inside
+    near = np.abs(x[:, 0] - pts[0, 0]) < 1.0
+    assert near.sum() > 0 and np.min(pts[0, 0] - x[near & (x[:, 0] < pts[0, 0]), 0]) >= 0.45 * 0.2
     with pytest.raises(CaseError, match=r"geometry.structures\[0\].elevation = 9.0: wall 'beach' never reaches"):
         load_case(CASES / "solitary_runup_house.yaml", overrides=["geometry.structures.0.elevation=9"])
 
 
-@pytest.mark.parametrize("name", ["solitary_runup_house", "solitary_runup", "tsunami_bore_robertson",
-                                  "solitary_flat", "solitary_paddle"])
-def test_wave_cases_run_a_few_steps(name):
+@pytest.mark.parametrize("name, sets", [
+    ("solitary_runup_house", ["geometry.structures.0.elevation=-0.63"]),
+    ("solitary_runup_house", ["geometry.structures.0.elevation=1.89"]),
+    ("solitary_runup", []), ("tsunami_bore_robertson", []), ("solitary_flat", []), ("solitary_paddle", []),
+    ("solitary_absorbing", [])])
+def test_wave_cases_run_a_few_steps(name, sets):
+    """A few steps of each wave case: no failure, no crossing, and no particle faster than
+    twice the initial speed (a fluid lattice squeezed against a sloping wall or trapped in a
+    structure was shot off at 15-480 m/s in the first steps)."""
     from ispher.case import load_case
     from ispher.simulation import Simulation
     from conftest import CASES
@@ -303,11 +319,14 @@ def test_wave_cases_run_a_few_steps(name):
     case = load_case(CASES / f"{name}.yaml")
     depth = max(b.size[1] for b in case.geometry.fluid_blocks)
     dt0 = 0.1 * case.time.cfl * case.particles.spacing / math.sqrt(G * depth)  # the run's first step
-    case = load_case(CASES / f"{name}.yaml", overrides=["output.format=none", f"time.end={3.5 * dt0:.6g}"])
+    case = load_case(CASES / f"{name}.yaml", overrides=["output.format=none", f"time.end={3.5 * dt0:.6g}"] + sets)
     sim = Simulation(case, progress=False)
+    P = sim.particles
+    v0 = max(np.linalg.norm(P.u[:P.n_fluid], axis=1).max(), 0.01)
     res = sim.run()
     assert res.status == "ok", res.reason
     assert res.summary["n_steps"] >= 3 and sim.stepper.wall_crossings == 0
+    assert np.linalg.norm(P.u[:P.n_fluid], axis=1).max() < 2.0 * v0 + 0.1
     assert all(np.isfinite(v[-1]) or k.startswith("R") for k, v in sim.series.items())
 
 

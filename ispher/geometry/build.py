@@ -91,10 +91,20 @@ def build(case) -> tuple[Particles, Scene]:
 
         xf = np.concatenate([xf, stack_particles(xf, amplitude=sol.amplitude, depth=sol.depth,
                                                  crest_x=sol.crest_x, bed=sol.bed, spacing=d0)])
-    # fluid particles start on the fluid side of every wall, at least D0/4 from it: the parts
+    # fluid particles start on the fluid side of every wall, about D0/2 from it or more (0.45 D0:
+    # closer ones, next to a wall the lattice does not follow, are squeezed against its wall
+    # particles and were shot off at 15 m/s on a 1:20 beach); the parts
     # of a block behind a wall (under a sloping beach, inside a structure) are dropped
     # (FluidBlock); a block entirely behind walls is an error of check_semantics
-    xf = xf[signed_side(xf, polylines) >= 0.25 * d0]
+    xf = xf[signed_side(xf, polylines) >= 0.45 * d0]
+    # inside a structure the nearest wall line can be the ground under it (fluid side up):
+    # drop what lies within its outline [x0, x1] below its roof (geometry.structures)
+    outlines = dict(polylines)
+    for st in case.geometry.structures:
+        pts = outlines[st.name]
+        inside = (xf[:, 0] > pts[0, 0] - 0.45 * d0) & (xf[:, 0] < pts[2, 0] + 0.45 * d0) & \
+                 (xf[:, 1] < pts[1, 1] + 0.45 * d0)
+        xf = xf[~inside]
     if len(xf) == 0:
         raise GeometryError("geometry.fluid_blocks: every fluid particle lies behind or on a wall; "
                             "fluid must lie on the fluid (left) side of the walls")
