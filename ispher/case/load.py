@@ -25,7 +25,7 @@ from pydantic import BaseModel, TypeAdapter, ValidationError
 
 from .errors import CaseError
 from .schema import (
-    SKIP_SEMANTICS, Case, Geometry, Loc, Particles, Probe, Time, _list_item, _model_in,
+    SKIP_SEMANTICS, Case, Geometry, Loc, Particles, Probe, Time, Waves, _list_item, _model_in,
     _strip_annotated, _union_args, _walk, check_semantics, format_loc,
 )
 
@@ -390,7 +390,8 @@ def _semantic_inputs(data: dict) -> dict[str, Any]:
     ctx = {SKIP_SEMANTICS: True}
     out: dict[str, Any] = {}
     for key, adapter in (("geometry", TypeAdapter(Geometry)), ("particles", TypeAdapter(Particles)),
-                         ("probes", TypeAdapter(tuple[Probe, ...])), ("time", TypeAdapter(Time))):
+                         ("probes", TypeAdapter(tuple[Probe, ...])), ("time", TypeAdapter(Time)),
+                         ("waves", TypeAdapter(Waves))):
         try:
             value = data.get(key, () if key == "probes" else None)
             out[key] = None if value is None else adapter.validate_python(value, context=ctx)
@@ -407,6 +408,11 @@ def _absolute_references(data: dict, base_dir: Path) -> None:
         ref = probe.get("reference") if isinstance(probe, dict) else None
         if isinstance(ref, dict) and isinstance(ref.get("csv"), str) and ref["csv"].strip():
             ref["csv"] = str((base_dir / Path(ref["csv"]).expanduser()).resolve())
+    waves = data.get("waves")
+    paddle = waves.get("paddle") if isinstance(waves, dict) else None
+    series = paddle.get("series") if isinstance(paddle, dict) else None
+    if isinstance(series, dict) and isinstance(series.get("file"), str) and series["file"].strip():
+        series["file"] = str((base_dir / Path(series["file"]).expanduser()).resolve())
 
 
 def _reference_problems(case: Case) -> list[tuple[Loc, str]]:
@@ -455,7 +461,7 @@ def _build(data: Any, *, source: str, overrides: Sequence[str],
         sem = check_semantics(**_semantic_inputs(data))
     else:
         sem = check_semantics(geometry=case.geometry, particles=case.particles,
-                              probes=case.probes, time=case.time) + _reference_problems(case)
+                              probes=case.probes, time=case.time, waves=case.waves) + _reference_problems(case)
     for loc, msg in sem:
         rep.add(loc, msg)
     if rep.problems or case is None:

@@ -8,8 +8,9 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from ..engine.kernel import kernel_norm
-from ..particles import DUMMY, FLUID, WALL, Particles
+from ..particles import DUMMY, FLUID, MOVING, WALL, Particles
 from .lattice import block_lattice, lattice_kernel_sum
+from ..case.schema import wall_polylines
 from .walls import WallParticles, build_walls, signed_side
 
 
@@ -26,6 +27,9 @@ class PressureProbe:
     wall_index: np.ndarray  # global particle indices
     weight: np.ndarray
 
+    def sample(self, P) -> float:
+        return float(P.p[self.wall_index] @ self.weight)
+
 
 @dataclass(frozen=True)
 class Scene:
@@ -39,16 +43,6 @@ class Scene:
     domain_lo: np.ndarray
     domain_hi: np.ndarray
     fluid_height: float  # tallest fluid block, m: scale of sqrt(g H) for dt and E_div
-
-
-def wall_polylines(case):
-    lines = []
-    if case.geometry.tank is not None:
-        L, H = case.geometry.tank.length, case.geometry.tank.height
-        lines.append(("tank", np.array([[0.0, H], [0.0, 0.0], [L, 0.0], [L, H]])))
-    for w in case.geometry.walls:
-        lines.append((w.name, np.asarray(w.points, float)))
-    return lines
 
 
 def probe_weights(tree, point, radius, d0, normals=None, dw=0.0):
@@ -85,17 +79,35 @@ def build(case) -> tuple[Particles, Scene]:
     norm = kernel_norm(h)
 
     polylines = wall_polylines(case)
-    walls = build_walls(polylines, spacing=dw, n_layers=n_layers)
+    paddle = case.waves.paddle if case.waves is not None else None
+    walls = build_walls(polylines, spacing=dw, n_layers=n_layers,
+                        moving=(paddle.wall,) if paddle is not None else ())
 
     xf = np.concatenate([block_lattice(b.origin, b.size, d0) for b in case.geometry.fluid_blocks])
-    # fluid particles must start on the fluid side of every wall, at least D0/4 from it
-    side = signed_side(xf, polylines)
-    bad = side < 0.25 * d0
-    if bad.any():
-        raise GeometryError(
-            f"geometry.fluid_blocks: {int(bad.sum())} fluid particles lie behind or on a wall "
-            f"(first at {tuple(np.round(xf[bad][0], 6))}); fluid must lie on the fluid (left) side of the walls"
-        )
+    waves = case.waves
+    sol = waves.solitary if waves is not None else None
+    if sol is not None:
+        from ..waves.solitary import stack_particles
+
+        xf = np.concatenate([xf, stack_particles(xf, amplitude=sol.amplitude, depth=sol.depth,
+                                                 crest_x=sol.crest_x, bed=sol.bed, spacing=d0)])
+    # fluid particles start on the fluid side of every wall, about D0/2 from it or more (0.45 D0:
+    # closer ones, next to a wall the lattice does not follow, are squeezed against its wall
+    # particles and were shot off at 15 m/s on a 1:20 beach); the parts
+    # of a block behind a wall (under a sloping beach, inside a structure) are dropped
+    # (FluidBlock); a block entirely behind walls is an error of check_semantics
+    xf = xf[signed_side(xf, polylines) >= 0.45 * d0]
+    # inside a structure the nearest wall line can be the ground under it (fluid side up):
+    # drop what lies within its outline [x0, x1] below its roof (geometry.structures)
+    outlines = dict(polylines)
+    for st in case.geometry.structures:
+        pts = outlines[st.name]
+        inside = (xf[:, 0] > pts[0, 0] - 0.45 * d0) & (xf[:, 0] < pts[2, 0] + 0.45 * d0) & \
+                 (xf[:, 1] < pts[1, 1] + 0.45 * d0)
+        xf = xf[~inside]
+    if len(xf) == 0:
+        raise GeometryError("geometry.fluid_blocks: every fluid particle lies behind or on a wall; "
+                            "fluid must lie on the fluid (left) side of the walls")
 
     nf, nw, nd = len(xf), len(walls.x_wall), len(walls.x_dummy)
     x = np.concatenate([xf, walls.x_wall, walls.x_dummy])
@@ -113,9 +125,23 @@ def build(case) -> tuple[Particles, Scene]:
         wall_normal=walls.normal.copy(), n_fluid=nf, n_wall=nw,
     )
 
+    if sol is not None:
+        from ..waves.solitary import initial_velocity
+
+        particles.u[:nf] = initial_velocity(
+            xf, amplitude=sol.amplitude, depth=sol.depth, crest_x=sol.crest_x, bed=sol.bed,
+            g=float(np.linalg.norm(case.fluid.gravity)), formula=sol.velocity,
+            sign=1.0 if sol.direction == "right" else -1.0)
+    if paddle is not None:  # the paddle's wall and dummy particles: kind MOVING (3)
+        wid = walls.names.index(paddle.wall)
+        particles.kind[nf + np.flatnonzero(walls.wall_name == wid)] = MOVING
+        particles.kind[nf + nw + np.flatnonzero(walls.dummy_wall_name == wid)] = MOVING
+
     tree = cKDTree(walls.x_wall)
     probes = []
     for pr in case.probes:
+        if pr.type != "pressure":
+            continue
         idx, w = probe_weights(tree, np.asarray(pr.position, float), pr.radius, d0, walls.normal, dw)
         probes.append(PressureProbe(pr.name, tuple(pr.position), nf + idx, w))
 
@@ -124,4 +150,15 @@ def build(case) -> tuple[Particles, Scene]:
     hi[1] += hi[1] - lo[1]  # open-top tanks: splashes may rise above the walls
     fluid_height = max(b.size[1] for b in case.geometry.fluid_blocks)
     scene = Scene(d0, h, rho0, dw, polylines, walls, probes, lo, hi, fluid_height)
+    if any(pr.type != "pressure" for pr in case.probes):
+        from ..probes import build_probe
+
+        built = {p.name: p for p in probes}
+        for pr in case.probes:
+            if pr.type != "pressure":
+                try:
+                    built[pr.name] = build_probe(pr, case=case, particles=particles, scene=scene)
+                except ValueError as err:
+                    raise GeometryError(f"probes: {pr.name!r}: {err}") from None
+        probes[:] = [built[pr.name] for pr in case.probes]  # in the case's order
     return particles, scene
