@@ -99,3 +99,13 @@ def test_plot_of_a_directory_that_is_not_a_run_exits_2(tmp_path):
                        timeout=120, cwd=ROOT)
     assert r.returncode == 2
     assert "case.yaml: not found" in r.stderr and "not the output directory of an ispher run" in r.stderr
+
+
+def test_reference_csv_may_start_with_comment_lines(tmp_path):
+    """A converted reference file states its source and conversion in leading '#' lines."""
+    from ispher.io import read_probes_csv
+
+    csv = "# source: somewhere\n# conversion: none\nt,value\n0.0,3924\n0.02,3900\n"
+    case = load_case(write_case(tmp_path, reference={"csv": "data/bottom.csv"}, csv=csv))
+    data = read_probes_csv(case.probes[0].reference.csv)
+    np.testing.assert_array_equal(data["value"], [3924.0, 3900.0])

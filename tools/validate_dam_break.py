@@ -18,25 +18,12 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+from _refdata import ROOT, peak, running_mean
+
 REF = {  # thesis 4.2 (CASES.md §1)
     "exp_first": (0.348, 1576.90), "thesis_first": (0.347, 1668.23), "khayyer_first": (0.345, 1762.19),
     "exp_second": (0.750, 1192.30), "thesis_second": (0.737, 1222.93), "thesis_E_den_max": 0.016,
 }
-
-
-def peak(t, p, lo, hi):
-    m = (t >= lo) & (t <= hi)
-    i = np.argmax(p[m])
-    return float(t[m][i]), float(p[m][i])
-
-
-def running_mean(t, p, width):
-    """Centred running mean of ``p`` over ``width`` seconds (samples are not evenly spaced)."""
-    c = np.concatenate([[0.0], np.cumsum(p)])
-    lo = np.searchsorted(t, t - 0.5 * width)
-    hi = np.searchsorted(t, t + 0.5 * width, side="right")
-    return (c[hi] - c[lo]) / np.maximum(hi - lo, 1)
 
 
 def main():

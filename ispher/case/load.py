@@ -418,7 +418,10 @@ def _reference_problems(case: Case) -> list[tuple[Loc, str]]:
         loc, path = ("probes", i, "reference", "csv"), Path(probe.reference.csv)
         try:
             with path.open(encoding="utf-8") as fh:
-                header = [c.strip() for c in fh.readline().strip().split(",")]
+                line = fh.readline()
+                while line.startswith("#"):  # leading comment lines: the data's source and conversion
+                    line = fh.readline()
+                header = [c.strip() for c in line.strip().split(",")]
         except FileNotFoundError:
             out.append((loc, f"= {str(path)!r}: file not found (a relative path is relative to "
                         "the case file); give a CSV with a header row t,value"))

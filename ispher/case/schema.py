@@ -362,7 +362,8 @@ class ProbeReference(_Model):
     """Reference data drawn with a probe's history by ``ispher plot``."""
 
     csv: str | None = _field(
-        None, "CSV file with a header row naming the columns t (s) and value (the probe's unit); "
+        None, "CSV file with a header row naming the columns t (s) and value (the probe's unit), "
+        "after optional leading '#' comment lines (source, conversion); "
         "a relative path is relative to the case file. null for none.",
         allowed="an existing file with columns t and value")
     label: str = _field("reference", "Legend label of the csv curve.", min_length=1,

@@ -127,10 +127,14 @@ def read_probes_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:
 
     Tolerates a damaged tail (a last line without newline or with the wrong
     number of fields is ignored); a damaged row in the middle raises ``ValueError``.
+    Leading lines starting with ``#`` are skipped: a reference CSV states its source and
+    conversion there (ispher's own probes.csv has none).
     """
     path = Path(path)
     text = path.read_text(encoding="ascii", errors="replace")
     lines = _complete_lines(text if text.endswith("\n") or "\n" in text else text + "\n")
+    while lines and lines[0].startswith("#"):
+        lines.pop(0)
     if not lines:
         raise ValueError(f"{path}: empty file, expected a header starting with 't'")
     header = lines[0].split(",")

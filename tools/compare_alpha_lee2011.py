@@ -1,0 +1,154 @@
+"""Lee et al. (2011) dam break, thesis 5.2 / 5.5.1: the source-term weight alpha = 0, 0.03, 1 side by side.
+
+    python tools/compare_alpha_lee2011.py [--d0 0.01] [--end 3.0] [--alphas 0,0.03,1] [--out DIR]
+                                          [--set KEY=VALUE ...] [--no-run] [--fig-dir DIR]
+
+Runs ``ispher sweep cases/dam_break_lee2011.yaml --vary ppe.alpha=...`` (one worker; members
+already complete in DIR are skipped), then reads DIR/sweep.csv and each member's
+probes.csv, diagnostics.csv and summary.json and
+
+- prints, per alpha: status (and the guard's message when a member failed), the pressure at P
+  in three windows named after the thesis's peaks (impact 0.3-0.8 s, "before 0.5 s";
+  plunging 1.0-1.8 s, "around 1.3 s"; return bore 2.4-3.0 s, "about 2.8 s"), raw and as a
+  5 ms running mean, and max / mean of E_den and E_div over the run;
+- checks the thesis's statements (5.5.1): E_den stays under 1 % for alpha = 1, reaches
+  about 24 % for alpha = 0, and is "only 2 % ~ 3 % larger" for the mixed source than for
+  alpha = 1 (read as percentage points of E_den, the reading that fits "under 1 %"; the
+  ratio is printed too);
+- writes ``lee2011_alpha.png``: P(t) for the three alphas (5 ms mean over the raw series),
+  E_den(t) and E_div(t).
+
+The windows are the thesis's words, fixed before any run; nothing is fitted. A member that
+failed is shown up to its last good step and named as failed.
+"""
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from _refdata import ROOT, peak, pyplot, read_columns, run_sweep, running_mean, sweep_members
+
+CASE = ROOT / "cases" / "dam_break_lee2011.yaml"
+WINDOWS = {"impact": (0.3, 0.8), "plunging": (1.0, 1.8), "return bore": (2.4, 3.0)}
+MEAN_WIDTH = 0.005  # s
+THESIS = {"E_den_max_alpha1": 0.01, "E_den_max_alpha0": 0.24, "mixed_minus_alpha1": (0.02, 0.03)}
+
+
+def load_member(row, folder):
+    summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").exists() else {}
+    return {"alpha": float(row["ppe.alpha"]), "row": row, "summary": summary,
+            "probes": read_columns(folder / "probes.csv"), "diag": read_columns(folder / "diagnostics.csv")}
+
+
+def print_tables(members):
+    print("\nmember status")
+    for m in members:
+        s = m["summary"]
+        print(f"  alpha = {m['alpha']:<5g} {m['row']['status']:7s} steps {s.get('n_steps')}  to t = "
+              f"{s.get('t_end', float('nan')):.3f} s  wall {s.get('wall_time_s', float('nan')):.0f} s  "
+              f"fluid {s.get('n_fluid')}  {m['row'].get('reason') or ''}")
+    print("\npressure at P (Pa): peak value at time, per window; raw | 5 ms running mean")
+    print(f"  {'alpha':>6s} " + " ".join(f"{w:>34s}" for w in WINDOWS))
+    for m in members:
+        t, p = m["probes"]["t"], m["probes"]["P"]
+        pm = running_mean(t, p, MEAN_WIDTH)
+        cells = []
+        for lo, hi in WINDOWS.values():
+            (t1, p1), (t2, p2) = peak(t, p, lo, hi), peak(t, pm, lo, hi)
+            cells.append(f"{p1:8.0f}@{t1:.3f} | {p2:7.0f}@{t2:.3f}" if np.isfinite(p1) else "(not reached)")
+        print(f"  {m['alpha']:6g} " + " ".join(f"{c:>34s}" for c in cells))
+    print("\nerrors over the run (inner fluid particles; E_den = mean |rho - rho0|/rho0, E_div = mean |div u| 1/s)")
+    print(f"  {'alpha':>6s} {'E_den max':>10s} {'at t':>6s} {'E_den mean':>11s} {'E_div max':>10s} {'at t':>6s} "
+          f"{'E_div mean':>11s}")
+    for m in members:
+        d = m["diag"]
+        i, j = int(np.argmax(d["E_den"])), int(np.argmax(d["E_div"]))
+        print(f"  {m['alpha']:6g} {d['E_den'][i]:10.4f} {d['t'][i]:6.3f} {d['E_den'].mean():11.4f} "
+              f"{d['E_div'][j]:10.3f} {d['t'][j]:6.3f} {d['E_div'].mean():11.3f}")
+
+
+def print_thesis_check(members):
+    by = {m["alpha"]: m for m in members}
+    emax = {a: float(m["diag"]["E_den"].max()) for a, m in by.items()}
+    print("\nthesis 5.5.1 statements (measured here; a failed member's value is up to its failure)")
+    if 1.0 in emax:
+        print(f"  alpha = 1 keeps E_den under 1 %: max {100 * emax[1.0]:.2f} % -> "
+              f"{'yes' if emax[1.0] < THESIS['E_den_max_alpha1'] else 'NO'}")
+    if 0.0 in emax:
+        print(f"  alpha = 0 reaches about 24 %: max {100 * emax[0.0]:.2f} % ({emax[0.0] / 0.24:.2f} of 24 %)")
+    mixed = [a for a in emax if 0.0 < a < 1.0]
+    for a in mixed:
+        if 1.0 in emax:
+            lo, hi = THESIS["mixed_minus_alpha1"]
+            diff = emax[a] - emax[1.0]
+            print(f"  mixed (alpha = {a:g}) 2-3 % above alpha = 1: max E_den {100 * emax[a]:.2f} % vs "
+                  f"{100 * emax[1.0]:.2f} %: {100 * diff:+.2f} points ({emax[a] / emax[1.0]:.2f} x) -> "
+                  f"{'within 2-3 points' if lo <= diff <= hi else 'outside 2-3 points'}")
+    for a in mixed:
+        if 0.0 in emax:
+            print(f"  mixed below alpha = 0: {100 * emax[a]:.2f} % vs {100 * emax[0.0]:.2f} % -> "
+                  f"{'yes' if emax[a] < emax[0.0] else 'NO'}")
+    ediv = {a: float(m["diag"]["E_div"].mean()) for a, m in by.items()}
+    if 0.0 in ediv and 1.0 in ediv:
+        print(f"  (thesis: alpha = 0 has about half the divergence error of alpha = 1, mixed about that of alpha = 0)"
+              f"\n  mean E_div: " + ", ".join(f"alpha = {a:g}: {v:.3f} 1/s" for a, v in sorted(ediv.items())))
+
+
+def plot(members, path, title):
+    plt = pyplot()
+    fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
+    for k, m in enumerate(members):
+        t, p = m["probes"]["t"], m["probes"]["P"]
+        label = f"alpha = {m['alpha']:g}" + ("" if m["row"]["status"] == "ok" else f" ({m['row']['status']})")
+        axes[0].plot(t, p, lw=0.3, color=f"C{k}", alpha=0.35)
+        axes[0].plot(t, running_mean(t, p, MEAN_WIDTH), lw=1.0, color=f"C{k}", label=label + ", 5 ms mean")
+        axes[1].plot(m["diag"]["t"], 100 * m["diag"]["E_den"], lw=0.8, color=f"C{k}", label=label)
+        axes[2].plot(m["diag"]["t"], m["diag"]["E_div"], lw=0.8, color=f"C{k}", label=label)
+    axes[0].set_ylabel("pressure at P (Pa)")
+    axes[1].set_ylabel("E_den (%)")
+    axes[2].set_ylabel("E_div (1/s)")
+    axes[2].set_xlabel("t (s)")
+    top = max(float(np.percentile(running_mean(m["probes"]["t"], m["probes"]["P"], MEAN_WIDTH), 99.9))
+              for m in members)
+    axes[0].set_ylim(-0.1 * top, 1.3 * top)
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_title(title, fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"\nwrote {path}")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--d0", type=float, default=0.01, help="particle spacing (m); thesis 0.01")
+    ap.add_argument("--end", type=float, default=3.0, help="end time (s); thesis 3.0")
+    ap.add_argument("--alphas", default="0,0.03,1")
+    ap.add_argument("--out", default=None, help="sweep directory (default out/lee2011_alpha_d<D0>_t<END>)")
+    ap.add_argument("--set", action="append", default=[], help="further case overrides for every member")
+    ap.add_argument("--no-run", action="store_true", help="only analyse an existing --out")
+    ap.add_argument("--fig-dir", default=None, help="where the PNG goes (default: --out)")
+    args = ap.parse_args()
+    out = Path(args.out or ROOT / "out" / f"lee2011_alpha_d{args.d0:g}_t{args.end:g}")
+    if not args.no_run:
+        status = run_sweep(CASE, [f"ppe.alpha={args.alphas}"], out=out,
+                           sets=[f"particles.spacing={args.d0}", f"time.end={args.end}", "output.format=none",
+                                 *args.set])
+        print(f"sweep exit status {status} (1: a member failed; its row says why)")
+    members = [load_member(row, folder) for row, folder in sweep_members(out)
+               if (folder / "probes.csv").exists()]
+    members.sort(key=lambda m: m["alpha"])
+    print_tables(members)
+    print_thesis_check(members)
+    fig_dir = Path(args.fig_dir) if args.fig_dir else out
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    plot(members, fig_dir / "lee2011_alpha.png",
+         f"Lee et al. (2011) dam break, D0 = {args.d0:g} m, to {args.end:g} s: pressure at P (0.02 m up the "
+         "right wall), E_den, E_div")
+
+
+if __name__ == "__main__":
+    main()

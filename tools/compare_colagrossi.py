@@ -1,0 +1,122 @@
+"""Colagrossi & Landrini (2003) dam break, thesis 5.4: right-wall pressure against Buchner (2002) P1.
+
+    python tools/compare_colagrossi.py [--d0 0.02[,0.04,...]] [--end 2.4] [--out DIR] [--set KEY=VALUE ...]
+                                       [--no-run] [--fig-dir DIR]
+
+Runs ``ispher sweep cases/dam_break_colagrossi.yaml --vary particles.spacing=D0[,...]`` (one
+worker; complete members are skipped), mixed source term with the case's alpha (auto from
+H/L, recorded in each member's case.yaml). Everything is compared in the normalisation of the
+shared data (../shared/reference/trixi_dambreak_2d/README.md): t* = t sqrt(g/H),
+p* = p / (rho g H), H = 1 m the column height of the case, g = 9.81, rho = 1000.
+
+- Buchner P1 (experiment, hand-digitised; ``exp_pressure_sensor_P1.csv``) is the reference;
+  Marrone et al.'s (2011) delta-SPH at H/dx = 40, 80, 320 (``sim_pressure_sensor_P1.csv``)
+  is the peer, measured against Buchner the same way; the ``exp`` column of that file (the
+  experiment as Marrone plotted it) shows how far two digitisations of one curve differ.
+- RMS error of p* over the experiment's span (its sample times, t* = 2.03...7.30): each
+  curve is interpolated linearly at Buchner's times. For ispher raw (every step) and a
+  running mean over dt* = 0.05 (16 ms at H = 1 m; the sensor's sampling is not stated).
+- Peaks: the first impact (t* 2-4; Buchner ~0.69 at 2.77) and the largest (t* 5-7; Buchner
+  0.877 at 5.83, the plunging-jet peak "around 6" of the thesis).
+- Probes P1 (0.267 H, Buchner's sensor centre) and P1_02H (0.2 H, where many SPH codes probe).
+Writes ``colagrossi_P1.png``. Nothing is fitted.
+"""
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from _refdata import G, RHO0, ROOT, SHARED_REF, peak, pyplot, read_columns, rms_error, run_sweep, running_mean, \
+    sweep_members
+
+CASE = ROOT / "cases" / "dam_break_colagrossi.yaml"
+H = 1.0            # m, the column height of the case
+MEAN_WIDTH = 0.05  # in t*
+WINDOWS = {"first impact": (2.0, 4.0), "largest": (5.0, 7.0)}
+PROBES = ("P1", "P1_02H")
+
+
+def references():
+    exp = read_columns(SHARED_REF / "exp_pressure_sensor_P1.csv")
+    sim = read_columns(SHARED_REF / "sim_pressure_sensor_P1.csv")
+    curves = {"Buchner P1 (exp)": (exp["time"], exp["P1"])}
+    curves["exp as in Marrone fig."] = (sim["time"], sim["exp"])
+    for col in ("h40", "h80", "h320"):
+        curves[f"delta-SPH H/dx={col[1:]}"] = (sim["time"], sim[col])
+    return curves
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--d0", default="0.02", help="particle spacing(s), comma list (m); thesis 0.02")
+    ap.add_argument("--end", type=float, default=2.4)
+    ap.add_argument("--out", default=None, help="sweep directory (default out/colagrossi_t<END>)")
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--no-run", action="store_true")
+    ap.add_argument("--fig-dir", default=None)
+    args = ap.parse_args()
+    out = Path(args.out or ROOT / "out" / f"colagrossi_t{args.end:g}")
+    if not args.no_run:
+        status = run_sweep(CASE, [f"particles.spacing={args.d0}"], out=out,
+                           sets=[f"time.end={args.end}", "output.format=none", *args.set])
+        print(f"sweep exit status {status}")
+    tscale, pscale = math.sqrt(G / H), RHO0 * G * H
+    refs = references()
+    t_exp, p_exp = refs["Buchner P1 (exp)"]
+    curves = {}  # label -> (t*, p*, is_ispher)
+    for row, folder in sweep_members(out):
+        if not (folder / "probes.csv").exists():
+            continue
+        s = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").exists() else {}
+        print(f"D0 = {row['particles.spacing']} m: {row['status']}, steps {s.get('n_steps')}, to t = "
+              f"{s.get('t_end', np.nan):.3f} s (t* = {s.get('t_end', np.nan) * tscale:.2f}), wall "
+              f"{s.get('wall_time_s', np.nan):.0f} s, fluid {s.get('n_fluid')}, alpha {s.get('alpha')}, "
+              f"E_den_max {s.get('E_den_max', np.nan):.4f} {row.get('reason') or ''}")
+        data = read_columns(folder / "probes.csv")
+        ts = data["t"] * tscale
+        for probe in PROBES:
+            ps = data[probe] / pscale
+            name = f"ispher D0={row['particles.spacing']} {probe}"
+            curves[name + " raw"] = (ts, ps, True)
+            curves[name + " mean"] = (ts, running_mean(ts, ps, MEAN_WIDTH), True)
+    for label, (t, p) in refs.items():
+        if label != "Buchner P1 (exp)":
+            curves[label] = (t, p, False)
+    print(f"\nagainst Buchner P1 over t* = {t_exp.min():.2f}...{t_exp.max():.2f} ({t_exp.size} points); p* = p/(rho g H)")
+    print(f"  {'curve':40s} {'RMS p*':>7s} {'n':>4s} " + " ".join(f"{w + ' peak':>22s}" for w in WINDOWS))
+    exp_peaks = " ".join(f"{'%.3f@%.2f' % peak(t_exp, p_exp, lo, hi)[::-1]:>22s}" for lo, hi in WINDOWS.values())
+    print(f"  {'Buchner P1 (exp)':40s} {'':>7s} {'':>4s} {exp_peaks}")
+    for label, (t, p, _) in curves.items():
+        rms, n = rms_error(t_exp, p_exp, t, p)
+        pk = " ".join(f"{'%.3f@%.2f' % peak(t, p, lo, hi)[::-1]:>22s}" for lo, hi in WINDOWS.values())
+        print(f"  {label:40s} {rms:7.3f} {n:4d} {pk}")
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(10, 5))
+    ax.plot(t_exp, p_exp, "k.-", lw=0.8, ms=3, label="Buchner (2002) P1, experiment")
+    for label, (t, p, is_ispher) in curves.items():
+        if is_ispher and label.endswith("raw") and "P1 " in label:
+            ax.plot(t, p, lw=0.3, color="C0", alpha=0.3)
+        elif is_ispher and label.endswith("mean"):
+            ax.plot(t, p, lw=1.1, color="C0" if "P1 " in label else "C1", label=label + f" (dt* = {MEAN_WIDTH})")
+        elif label.startswith("delta-SPH H/dx=40"):
+            ax.plot(t, p, lw=0.9, ls="--", color="C2", label=f"Marrone et al. (2011) {label}")
+        elif label.startswith("delta-SPH H/dx=320"):
+            ax.plot(t, p, lw=0.9, ls=":", color="C3", label=f"Marrone et al. (2011) {label}")
+    ax.set_xlim(1.5, args.end * tscale)
+    ax.set_ylim(-0.3, 2.0)
+    ax.set_xlabel("t sqrt(g/H)")
+    ax.set_ylabel("p / (rho g H)")
+    ax.set_title("Colagrossi & Landrini dam break (H = 1 m): right-wall pressure, mixed source term", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig_dir = Path(args.fig_dir) if args.fig_dir else out
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    fig.savefig(fig_dir / "colagrossi_P1.png", dpi=110)
+    print(f"\nwrote {fig_dir / 'colagrossi_P1.png'}")
+
+
+if __name__ == "__main__":
+    main()
