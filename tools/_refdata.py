@@ -41,6 +41,18 @@ def run_sweep(case: str | Path, varies: Sequence[str], *, out: str | Path, sets:
     return subprocess.run(cmd, cwd=ROOT, check=False).returncode
 
 
+def run_and_collect(args, case: str | Path, varies: Sequence[str], *, default_out: str | Path,
+                    sets: Sequence[str] = ()) -> tuple[Path, list[tuple[dict, Path]]]:
+    """Run the sweep (unless ``args.no_run``) into ``args.out`` or ``default_out``, without particle
+    output, with ``sets`` then ``args.set`` as overrides; return the folder and the members that
+    wrote a probes.csv (a member that failed is kept: its series runs up to its last good step)."""
+    out = Path(args.out or default_out)
+    if not args.no_run:
+        status = run_sweep(case, varies, out=out, sets=[*sets, "output.format=none", *args.set])
+        print(f"sweep exit status {status} (1: a member failed; its row in sweep.csv says why)")
+    return out, [(row, folder) for row, folder in sweep_members(out) if (folder / "probes.csv").exists()]
+
+
 def sweep_members(out: str | Path) -> list[tuple[dict, Path]]:
     """(row of sweep.csv, member folder) for every member of the sweep in ``out``."""
     from ispher.sweep.table import read_sweep_csv
@@ -86,3 +98,40 @@ def pyplot():
     import matplotlib.pyplot as plt
 
     return plt
+
+
+def add_run_options(ap, *, out_help: str) -> None:
+    """The options every compare tool shares: --out, --set, --no-run, --fig-dir."""
+    ap.add_argument("--out", default=None, help=out_help)
+    ap.add_argument("--set", action="append", default=[], help="further case overrides for every member")
+    ap.add_argument("--no-run", action="store_true", help="only analyse an existing --out")
+    ap.add_argument("--fig-dir", default=None, help="where the PNG goes (default: --out)")
+
+
+def load_run(folder: str | Path) -> dict:
+    """A member's summary.json (empty if it never finished), probes.csv and diagnostics.csv."""
+    import json
+
+    folder = Path(folder)
+    summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").exists() else {}
+    return {"summary": summary, "probes": read_columns(folder / "probes.csv"),
+            "diag": read_columns(folder / "diagnostics.csv")}
+
+
+def save_figure(fig, axes, fig_dir: str | Path, name: str, *, title: str, xlabel: str) -> Path:
+    """Grid and legend on every axis, ``title`` on the first, ``xlabel`` on the last; write fig_dir/name."""
+    plt = pyplot()
+    axes = list(np.atleast_1d(axes))
+    for ax in axes:
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7)
+    axes[0].set_title(title, fontsize=9)
+    axes[-1].set_xlabel(xlabel)
+    fig.tight_layout()
+    fig_dir = Path(fig_dir)
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    path = fig_dir / name
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"\nwrote {path}")
+    return path

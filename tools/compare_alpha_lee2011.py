@@ -15,19 +15,17 @@ probes.csv, diagnostics.csv and summary.json and
   about 24 % for alpha = 0, and is "only 2 % ~ 3 % larger" for the mixed source than for
   alpha = 1 (read as percentage points of E_den, the reading that fits "under 1 %"; the
   ratio is printed too);
-- writes ``lee2011_alpha.png``: P(t) for the three alphas (5 ms mean over the raw series),
+- writes ``<DIR name>.png`` (into --fig-dir, default DIR): P(t) for the three alphas (5 ms mean over the raw series),
   E_den(t) and E_div(t).
 
 The windows are the thesis's words, fixed before any run; nothing is fitted. A member that
 failed is shown up to its last good step and named as failed.
 """
 import argparse
-import json
-from pathlib import Path
 
 import numpy as np
 
-from _refdata import ROOT, peak, pyplot, read_columns, run_sweep, running_mean, sweep_members
+from _refdata import ROOT, add_run_options, load_run, peak, pyplot, run_and_collect, running_mean, save_figure
 
 CASE = ROOT / "cases" / "dam_break_lee2011.yaml"
 WINDOWS = {"impact": (0.3, 0.8), "plunging": (1.0, 1.8), "return bore": (2.4, 3.0)}
@@ -36,9 +34,7 @@ THESIS = {"E_den_max_alpha1": 0.01, "E_den_max_alpha0": 0.24, "mixed_minus_alpha
 
 
 def load_member(row, folder):
-    summary = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").exists() else {}
-    return {"alpha": float(row["ppe.alpha"]), "row": row, "summary": summary,
-            "probes": read_columns(folder / "probes.csv"), "diag": read_columns(folder / "diagnostics.csv")}
+    return {"alpha": float(row["ppe.alpha"]), "row": row, **load_run(folder)}
 
 
 def print_tables(members):
@@ -91,11 +87,11 @@ def print_thesis_check(members):
                   f"{'yes' if emax[a] < emax[0.0] else 'NO'}")
     ediv = {a: float(m["diag"]["E_div"].mean()) for a, m in by.items()}
     if 0.0 in ediv and 1.0 in ediv:
-        print(f"  (thesis: alpha = 0 has about half the divergence error of alpha = 1, mixed about that of alpha = 0)"
-              f"\n  mean E_div: " + ", ".join(f"alpha = {a:g}: {v:.3f} 1/s" for a, v in sorted(ediv.items())))
+        print("  (thesis: alpha = 0 has about half the divergence error of alpha = 1, mixed about that of alpha = 0)"
+              "\n  mean E_div: " + ", ".join(f"alpha = {a:g}: {v:.3f} 1/s" for a, v in sorted(ediv.items())))
 
 
-def plot(members, path, title):
+def plot(members, fig_dir, name, title):
     plt = pyplot()
     fig, axes = plt.subplots(3, 1, figsize=(9, 9), sharex=True)
     for k, m in enumerate(members):
@@ -108,18 +104,10 @@ def plot(members, path, title):
     axes[0].set_ylabel("pressure at P (Pa)")
     axes[1].set_ylabel("E_den (%)")
     axes[2].set_ylabel("E_div (1/s)")
-    axes[2].set_xlabel("t (s)")
     top = max(float(np.percentile(running_mean(m["probes"]["t"], m["probes"]["P"], MEAN_WIDTH), 99.9))
               for m in members)
     axes[0].set_ylim(-0.1 * top, 1.3 * top)
-    for ax in axes:
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=7)
-    axes[0].set_title(title, fontsize=9)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    print(f"\nwrote {path}")
+    save_figure(fig, axes, fig_dir, name, title=title, xlabel="t (s)")
 
 
 def main():
@@ -127,27 +115,18 @@ def main():
     ap.add_argument("--d0", type=float, default=0.01, help="particle spacing (m); thesis 0.01")
     ap.add_argument("--end", type=float, default=3.0, help="end time (s); thesis 3.0")
     ap.add_argument("--alphas", default="0,0.03,1")
-    ap.add_argument("--out", default=None, help="sweep directory (default out/lee2011_alpha_d<D0>_t<END>)")
-    ap.add_argument("--set", action="append", default=[], help="further case overrides for every member")
-    ap.add_argument("--no-run", action="store_true", help="only analyse an existing --out")
-    ap.add_argument("--fig-dir", default=None, help="where the PNG goes (default: --out)")
+    add_run_options(ap, out_help="sweep directory (default out/lee2011_alpha_d<D0>_t<END>)")
     args = ap.parse_args()
-    out = Path(args.out or ROOT / "out" / f"lee2011_alpha_d{args.d0:g}_t{args.end:g}")
-    if not args.no_run:
-        status = run_sweep(CASE, [f"ppe.alpha={args.alphas}"], out=out,
-                           sets=[f"particles.spacing={args.d0}", f"time.end={args.end}", "output.format=none",
-                                 *args.set])
-        print(f"sweep exit status {status} (1: a member failed; its row says why)")
-    members = [load_member(row, folder) for row, folder in sweep_members(out)
-               if (folder / "probes.csv").exists()]
+    out, found = run_and_collect(args, CASE, [f"ppe.alpha={args.alphas}"],
+                                 default_out=ROOT / "out" / f"lee2011_alpha_d{args.d0:g}_t{args.end:g}",
+                                 sets=[f"particles.spacing={args.d0}", f"time.end={args.end}"])
+    members = [load_member(row, folder) for row, folder in found]
     members.sort(key=lambda m: m["alpha"])
     print_tables(members)
     print_thesis_check(members)
-    fig_dir = Path(args.fig_dir) if args.fig_dir else out
-    fig_dir.mkdir(parents=True, exist_ok=True)
-    plot(members, fig_dir / "lee2011_alpha.png",
-         f"Lee et al. (2011) dam break, D0 = {args.d0:g} m, to {args.end:g} s: pressure at P (0.02 m up the "
-         "right wall), E_den, E_div")
+    plot(members, args.fig_dir or out, f"{out.name}.png",
+         f"Lee et al. (2011) dam break, D0 = {args.d0:g} m, time.end = {args.end:g} s"
+         + "".join(f", {s}" for s in args.set) + ": pressure at P (0.02 m up the right wall), E_den, E_div")
 
 
 if __name__ == "__main__":

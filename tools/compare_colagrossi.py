@@ -19,17 +19,15 @@ p* = p / (rho g H), H = 1 m the column height of the case, g = 9.81, rho = 1000.
 - Peaks: the first impact (t* 2-4; Buchner ~0.69 at 2.77) and the largest (t* 5-7; Buchner
   0.877 at 5.83, the plunging-jet peak "around 6" of the thesis).
 - Probes P1 (0.267 H, Buchner's sensor centre) and P1_02H (0.2 H, where many SPH codes probe).
-Writes ``colagrossi_P1.png``. Nothing is fitted.
+Writes ``<DIR name>.png`` (into --fig-dir, default DIR). Nothing is fitted.
 """
 import argparse
-import json
 import math
-from pathlib import Path
 
 import numpy as np
 
-from _refdata import G, RHO0, ROOT, SHARED_REF, peak, pyplot, read_columns, rms_error, run_sweep, running_mean, \
-    sweep_members
+from _refdata import G, RHO0, ROOT, SHARED_REF, add_run_options, load_run, peak, pyplot, read_columns, rms_error, \
+    run_and_collect, running_mean, save_figure
 
 CASE = ROOT / "cases" / "dam_break_colagrossi.yaml"
 H = 1.0            # m, the column height of the case
@@ -52,29 +50,22 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--d0", default="0.02", help="particle spacing(s), comma list (m); thesis 0.02")
     ap.add_argument("--end", type=float, default=2.4)
-    ap.add_argument("--out", default=None, help="sweep directory (default out/colagrossi_t<END>)")
-    ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--no-run", action="store_true")
-    ap.add_argument("--fig-dir", default=None)
+    add_run_options(ap, out_help="sweep directory (default out/colagrossi_t<END>)")
     args = ap.parse_args()
-    out = Path(args.out or ROOT / "out" / f"colagrossi_t{args.end:g}")
-    if not args.no_run:
-        status = run_sweep(CASE, [f"particles.spacing={args.d0}"], out=out,
-                           sets=[f"time.end={args.end}", "output.format=none", *args.set])
-        print(f"sweep exit status {status}")
+    out, found = run_and_collect(args, CASE, [f"particles.spacing={args.d0}"],
+                                 default_out=ROOT / "out" / f"colagrossi_t{args.end:g}", sets=[f"time.end={args.end}"])
     tscale, pscale = math.sqrt(G / H), RHO0 * G * H
     refs = references()
     t_exp, p_exp = refs["Buchner P1 (exp)"]
     curves = {}  # label -> (t*, p*, is_ispher)
-    for row, folder in sweep_members(out):
-        if not (folder / "probes.csv").exists():
-            continue
-        s = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").exists() else {}
+    for row, folder in found:
+        run = load_run(folder)
+        s = run["summary"]
         print(f"D0 = {row['particles.spacing']} m: {row['status']}, steps {s.get('n_steps')}, to t = "
               f"{s.get('t_end', np.nan):.3f} s (t* = {s.get('t_end', np.nan) * tscale:.2f}), wall "
               f"{s.get('wall_time_s', np.nan):.0f} s, fluid {s.get('n_fluid')}, alpha {s.get('alpha')}, "
               f"E_den_max {s.get('E_den_max', np.nan):.4f} {row.get('reason') or ''}")
-        data = read_columns(folder / "probes.csv")
+        data = run["probes"]
         ts = data["t"] * tscale
         for probe in PROBES:
             ps = data[probe] / pscale
@@ -106,16 +97,9 @@ def main():
             ax.plot(t, p, lw=0.9, ls=":", color="C3", label=f"Marrone et al. (2011) {label}")
     ax.set_xlim(1.5, args.end * tscale)
     ax.set_ylim(-0.3, 2.0)
-    ax.set_xlabel("t sqrt(g/H)")
     ax.set_ylabel("p / (rho g H)")
-    ax.set_title("Colagrossi & Landrini dam break (H = 1 m): right-wall pressure, mixed source term", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig_dir = Path(args.fig_dir) if args.fig_dir else out
-    fig_dir.mkdir(parents=True, exist_ok=True)
-    fig.savefig(fig_dir / "colagrossi_P1.png", dpi=110)
-    print(f"\nwrote {fig_dir / 'colagrossi_P1.png'}")
+    save_figure(fig, ax, args.fig_dir or out, f"{out.name}.png", xlabel="t sqrt(g/H)",
+                title="Colagrossi & Landrini dam break (H = 1 m): right-wall pressure, mixed source term")
 
 
 if __name__ == "__main__":

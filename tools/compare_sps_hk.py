@@ -11,15 +11,13 @@ the raw peak (one step) and the 5 ms running-mean peak in the windows 0.25-0.5 s
 0.6-0.9 s, their errors, and the ratio |error with SPS| / |error without|. The thesis says
 SPS (C_s ~ 0.25) "reduced the prediction errors after both the first and second pressure
 peaks by about 50 %" (a ratio of about 0.5); it compares with the experiment's time series,
-which is not available here, so the peaks are the measure. Writes ``hk_sps.png``.
+which is not available here, so the peaks are the measure. Writes ``<DIR name>.png`` (into --fig-dir, default DIR).
 """
 import argparse
-import json
-from pathlib import Path
 
 import numpy as np
 
-from _refdata import ROOT, peak, pyplot, read_columns, run_sweep, running_mean, sweep_members
+from _refdata import ROOT, add_run_options, load_run, peak, pyplot, run_and_collect, running_mean, save_figure
 
 CASE = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
 EXPERIMENT = {"first": (0.348, 1576.9, (0.25, 0.5)), "second": (0.750, 1192.3, (0.6, 0.9))}
@@ -46,23 +44,16 @@ def main():
     ap.add_argument("--d0", type=float, default=0.01)
     ap.add_argument("--end", type=float, default=1.0)
     ap.add_argument("--cs", type=float, default=0.25, help="Smagorinsky constant (thesis 4.5: about 0.25)")
-    ap.add_argument("--out", default=None, help="sweep directory (default out/hk_sps_d<D0>_t<END>)")
-    ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--no-run", action="store_true")
-    ap.add_argument("--fig-dir", default=None)
+    add_run_options(ap, out_help="sweep directory (default out/hk_sps_d<D0>_t<END>)")
     args = ap.parse_args()
-    out = Path(args.out or ROOT / "out" / f"hk_sps_d{args.d0:g}_t{args.end:g}")
-    if not args.no_run:
-        status = run_sweep(CASE, [f"physics.turbulence=null,{{model: sps, cs: {args.cs:g}}}"], out=out,
-                           sets=[f"particles.spacing={args.d0}", f"time.end={args.end}", "output.format=none",
-                                 *args.set])
-        print(f"sweep exit status {status}")
+    out, found = run_and_collect(args, CASE, [f"physics.turbulence=null,{{model: sps, cs: {args.cs:g}}}"],
+                                 default_out=ROOT / "out" / f"hk_sps_d{args.d0:g}_t{args.end:g}",
+                                 sets=[f"particles.spacing={args.d0}", f"time.end={args.end}"])
     runs = []
-    for row, folder in sweep_members(out):
-        if not (folder / "probes.csv").exists():
-            continue
-        s = json.loads((folder / "summary.json").read_text()) if (folder / "summary.json").exists() else {}
-        runs.append((label(row), row, s, read_columns(folder / "probes.csv")))
+    for row, folder in found:
+        run = load_run(folder)
+        s = run["summary"]
+        runs.append((label(row), row, s, run["probes"]))
         print(f"{label(row):7s} {row['status']:7s} steps {s.get('n_steps')} to t = {s.get('t_end', np.nan):.3f} s, "
               f"wall {s.get('wall_time_s', np.nan):.0f} s, fluid {s.get('n_fluid')}, "
               f"E_den_max {s.get('E_den_max', np.nan):.4f} {row.get('reason') or ''}")
@@ -97,17 +88,9 @@ def main():
     for name, (t, v, _) in EXPERIMENT.items():
         ax.plot(t, v, "ko", mfc="none", ms=8, label="experiment" if name == "first" else None)
     ax.set_ylim(-300, 4000)
-    ax.set_xlabel("t (s)")
     ax.set_ylabel("pressure at A (Pa)")
-    ax.set_title(f"Hu & Kashiwagi dam break, D0 = {args.d0:g} m: with and without SPS (C_s = {args.cs:g})",
-                 fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig_dir = Path(args.fig_dir) if args.fig_dir else out
-    fig_dir.mkdir(parents=True, exist_ok=True)
-    fig.savefig(fig_dir / "hk_sps.png", dpi=110)
-    print(f"\nwrote {fig_dir / 'hk_sps.png'}")
+    save_figure(fig, ax, args.fig_dir or out, f"{out.name}.png", xlabel="t (s)",
+                title=f"Hu & Kashiwagi dam break, D0 = {args.d0:g} m: with and without SPS (C_s = {args.cs:g})")
 
 
 if __name__ == "__main__":
