@@ -70,6 +70,25 @@ def peak(t: np.ndarray, p: np.ndarray, lo: float, hi: float) -> tuple[float, flo
     return float(t[m][i]), float(p[m][i])
 
 
+#: a peak this close (s) to the last step of a failed run is taken as the blow-up, not the flow
+FAILURE_TAIL_S = 0.03
+
+
+def peak_cell(t: np.ndarray, p: np.ndarray, lo: float, hi: float, *, t_fail: float | None = None,
+              tail: float = FAILURE_TAIL_S, fmt: str = "{v:.0f}@{t:.3f}") -> str:
+    """The peak over [lo, hi] as text; '(not reached)' when no sample is there. For a failed run
+    (``t_fail`` = its last good time) a peak within ``tail`` of ``t_fail`` is marked as the failure
+    and the peak before that tail is given too."""
+    tp, vp = peak(t, p, lo, hi)
+    if not np.isfinite(vp):
+        return "(not reached)"
+    cell = fmt.format(v=vp, t=tp)
+    if t_fail is not None and tp >= t_fail - tail:
+        tb, vb = peak(t, p, lo, t_fail - tail)
+        cell += " (failure; before: " + (fmt.format(v=vb, t=tb) if np.isfinite(vb) else "none") + ")"
+    return cell
+
+
 def running_mean(t: np.ndarray, p: np.ndarray, width: float) -> np.ndarray:
     """Centred running mean of ``p`` over ``width`` seconds (samples are not evenly spaced)."""
     c = np.concatenate([[0.0], np.cumsum(p)])

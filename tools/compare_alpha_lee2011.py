@@ -25,7 +25,7 @@ import argparse
 
 import numpy as np
 
-from _refdata import ROOT, add_run_options, load_run, peak, pyplot, run_and_collect, running_mean, save_figure
+from _refdata import ROOT, add_run_options, load_run, peak_cell, pyplot, run_and_collect, running_mean, save_figure
 
 CASE = ROOT / "cases" / "dam_break_lee2011.yaml"
 WINDOWS = {"impact": (0.3, 0.8), "plunging": (1.0, 1.8), "return bore": (2.4, 3.0)}
@@ -44,16 +44,15 @@ def print_tables(members):
         print(f"  alpha = {m['alpha']:<5g} {m['row']['status']:7s} steps {s.get('n_steps')}  to t = "
               f"{s.get('t_end', float('nan')):.3f} s  wall {s.get('wall_time_s', float('nan')):.0f} s  "
               f"fluid {s.get('n_fluid')}  {m['row'].get('reason') or ''}")
-    print("\npressure at P (Pa): peak value at time, per window; raw | 5 ms running mean")
-    print(f"  {'alpha':>6s} " + " ".join(f"{w:>34s}" for w in WINDOWS))
+    print("\npressure at P (Pa): peak value@time per window, raw and 5 ms running mean")
+    print(f"  {'alpha':>6s} {'':9s} " + " ".join(f"{w:>34s}" for w in WINDOWS))
     for m in members:
         t, p = m["probes"]["t"], m["probes"]["P"]
         pm = running_mean(t, p, MEAN_WIDTH)
-        cells = []
-        for lo, hi in WINDOWS.values():
-            (t1, p1), (t2, p2) = peak(t, p, lo, hi), peak(t, pm, lo, hi)
-            cells.append(f"{p1:8.0f}@{t1:.3f} | {p2:7.0f}@{t2:.3f}" if np.isfinite(p1) else "(not reached)")
-        print(f"  {m['alpha']:6g} " + " ".join(f"{c:>34s}" for c in cells))
+        t_fail = float(t[-1]) if m["row"]["status"] != "ok" else None
+        for kind, series in (("raw", p), ("5 ms mean", pm)):
+            cells = [peak_cell(t, series, lo, hi, t_fail=t_fail) for lo, hi in WINDOWS.values()]
+            print(f"  {m['alpha']:6g} {kind:9s} " + " ".join(f"{c:>34s}" for c in cells))
     print("\nerrors over the run (inner fluid particles; E_den = mean |rho - rho0|/rho0, E_div = mean |div u| 1/s)")
     print(f"  {'alpha':>6s} {'E_den max':>10s} {'at t':>6s} {'E_den mean':>11s} {'E_div max':>10s} {'at t':>6s} "
           f"{'E_div mean':>11s}")

@@ -16,7 +16,7 @@ p* = p / (rho g H), H = 1 m the column height of the case, g = 9.81, rho = 1000.
 - RMS error of p* over the experiment's span (its sample times, t* = 2.03...7.30): each
   curve is interpolated linearly at Buchner's times. For ispher raw (every step) and a
   running mean over dt* = 0.05 (16 ms at H = 1 m; the sensor's sampling is not stated).
-- Peaks: the first impact (t* 2-4; Buchner ~0.69 at 2.77) and the largest (t* 5-7; Buchner
+- Peaks (one marked '(failure)' lies in the last 0.03 s of a failed run: the blow-up): the first impact (t* 2-4; Buchner ~0.69 at 2.77) and the largest (t* 5-7; Buchner
   0.877 at 5.83, the plunging-jet peak "around 6" of the thesis).
 - Probes P1 (0.267 H, Buchner's sensor centre) and P1_02H (0.2 H, where many SPH codes probe).
 Writes ``<DIR name>.png`` (into --fig-dir, default DIR). Nothing is fitted.
@@ -26,8 +26,8 @@ import math
 
 import numpy as np
 
-from _refdata import G, RHO0, ROOT, SHARED_REF, add_run_options, load_run, peak, pyplot, read_columns, rms_error, \
-    run_and_collect, running_mean, save_figure
+from _refdata import FAILURE_TAIL_S, G, RHO0, ROOT, SHARED_REF, add_run_options, load_run, peak_cell, pyplot, \
+    read_columns, rms_error, run_and_collect, running_mean, save_figure
 
 CASE = ROOT / "cases" / "dam_break_colagrossi.yaml"
 H = 1.0            # m, the column height of the case
@@ -58,6 +58,7 @@ def main():
     refs = references()
     t_exp, p_exp = refs["Buchner P1 (exp)"]
     curves = {}  # label -> (t*, p*, is_ispher)
+    failed_at = {}  # label -> t* of the last good step of a failed run
     for row, folder in found:
         run = load_run(folder)
         s = run["summary"]
@@ -71,17 +72,21 @@ def main():
             ps = data[probe] / pscale
             name = f"ispher D0={row['particles.spacing']} {probe}"
             curves[name + " raw"] = (ts, ps, True)
+            if row["status"] != "ok" and ts.size:
+                failed_at[name + " raw"] = failed_at[name + " mean"] = float(ts[-1])
             curves[name + " mean"] = (ts, running_mean(ts, ps, MEAN_WIDTH), True)
     for label, (t, p) in refs.items():
         if label != "Buchner P1 (exp)":
             curves[label] = (t, p, False)
     print(f"\nagainst Buchner P1 over t* = {t_exp.min():.2f}...{t_exp.max():.2f} ({t_exp.size} points); p* = p/(rho g H)")
     print(f"  {'curve':40s} {'RMS p*':>7s} {'n':>4s} " + " ".join(f"{w + ' peak':>22s}" for w in WINDOWS))
-    exp_peaks = " ".join(f"{'%.3f@%.2f' % peak(t_exp, p_exp, lo, hi)[::-1]:>22s}" for lo, hi in WINDOWS.values())
+    exp_peaks = " ".join(f"{peak_cell(t_exp, p_exp, lo, hi, fmt='{v:.3f}@{t:.2f}'):>22s}" for lo, hi in WINDOWS.values())
     print(f"  {'Buchner P1 (exp)':40s} {'':>7s} {'':>4s} {exp_peaks}")
     for label, (t, p, _) in curves.items():
         rms, n = rms_error(t_exp, p_exp, t, p)
-        pk = " ".join(f"{'%.3f@%.2f' % peak(t, p, lo, hi)[::-1]:>22s}" for lo, hi in WINDOWS.values())
+        cells = [peak_cell(t, p, lo, hi, t_fail=failed_at.get(label), tail=FAILURE_TAIL_S * tscale,
+                           fmt="{v:.3f}@{t:.2f}") for lo, hi in WINDOWS.values()]
+        pk = " ".join(f"{c:>22s}" for c in cells)
         print(f"  {label:40s} {rms:7.3f} {n:4d} {pk}")
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(10, 5))
