@@ -86,6 +86,8 @@ def peak_cell(t: np.ndarray, p: np.ndarray, lo: float, hi: float, *, t_fail: flo
     if t_fail is not None and tp >= t_fail - tail:
         tb, vb = peak(t, p, lo, t_fail - tail)
         cell += " (failure; before: " + (fmt.format(v=vb, t=tb) if np.isfinite(vb) else "none") + ")"
+    elif t_fail is not None and t_fail < hi:
+        cell += f" (window cut at {t_fail:.3g})"
     return cell
 
 

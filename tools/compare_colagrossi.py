@@ -16,6 +16,8 @@ p* = p / (rho g H), H = 1 m the column height of the case, g = 9.81, rho = 1000.
 - RMS error of p* over the experiment's span (its sample times, t* = 2.03...7.30): each
   curve is interpolated linearly at Buchner's times. For ispher raw (every step) and a
   running mean over dt* = 0.05 (16 ms at H = 1 m; the sensor's sampling is not stated).
+  RMS_c is the same over the span every curve covers (up to the earliest end of an ispher run),
+  so that curves of unequal length compare on equal terms.
 - Peaks (one marked '(failure)' lies in the last 0.03 s of a failed run: the blow-up): the first impact (t* 2-4; Buchner ~0.69 at 2.77) and the largest (t* 5-7; Buchner
   0.877 at 5.83, the plunging-jet peak "around 6" of the thesis).
 - Probes P1 (0.267 H, Buchner's sensor centre) and P1_02H (0.2 H, where many SPH codes probe).
@@ -79,23 +81,33 @@ def main():
         if label != "Buchner P1 (exp)":
             curves[label] = (t, p, False)
     print(f"\nagainst Buchner P1 over t* = {t_exp.min():.2f}...{t_exp.max():.2f} ({t_exp.size} points); p* = p/(rho g H)")
-    print(f"  {'curve':40s} {'RMS p*':>7s} {'n':>4s} " + " ".join(f"{w + ' peak':>22s}" for w in WINDOWS))
+    ends = [float(t[-1]) for label, (t, _, is_ispher) in curves.items() if is_ispher and t.size]
+    t_common = min([float(t_exp.max()), *ends])
+    m_common = t_exp <= t_common
+    print(f"  RMS: over each curve's own span (n points); RMS_c: over t* <= {t_common:.2f}, the span every curve "
+          "covers")
+    print(f"  {'curve':40s} {'RMS p*':>7s} {'n':>4s} {'RMS_c':>6s} " + " ".join(f"{w + ' peak':>22s}" for w in WINDOWS))
     exp_peaks = " ".join(f"{peak_cell(t_exp, p_exp, lo, hi, fmt='{v:.3f}@{t:.2f}'):>22s}" for lo, hi in WINDOWS.values())
-    print(f"  {'Buchner P1 (exp)':40s} {'':>7s} {'':>4s} {exp_peaks}")
+    print(f"  {'Buchner P1 (exp)':40s} {'':>7s} {'':>4s} {'':>6s} {exp_peaks}")
     for label, (t, p, _) in curves.items():
         rms, n = rms_error(t_exp, p_exp, t, p)
+        rms_c, _ = rms_error(t_exp[m_common], p_exp[m_common], t, p)
         cells = [peak_cell(t, p, lo, hi, t_fail=failed_at.get(label), tail=FAILURE_TAIL_S * tscale,
                            fmt="{v:.3f}@{t:.2f}") for lo, hi in WINDOWS.values()]
         pk = " ".join(f"{c:>22s}" for c in cells)
-        print(f"  {label:40s} {rms:7.3f} {n:4d} {pk}")
+        print(f"  {label:40s} {rms:7.3f} {n:4d} {rms_c:6.3f} {pk}")
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(10, 5))
     ax.plot(t_exp, p_exp, "k.-", lw=0.8, ms=3, label="Buchner (2002) P1, experiment")
+    colours = iter(["C0", "C1", "C4", "C5", "C6", "C7", "C8", "C9"] * 4)
     for label, (t, p, is_ispher) in curves.items():
-        if is_ispher and label.endswith("raw") and "P1 " in label:
-            ax.plot(t, p, lw=0.3, color="C0", alpha=0.3)
+        if is_ispher and label.endswith("raw"):
+            colour = next(colours)  # the raw series (faint) and its running mean share a colour
+            if " P1 " in label:
+                ax.plot(t, p, lw=0.3, color=colour, alpha=0.25)
         elif is_ispher and label.endswith("mean"):
-            ax.plot(t, p, lw=1.1, color="C0" if "P1 " in label else "C1", label=label + f" (dt* = {MEAN_WIDTH})")
+            ax.plot(t, p, lw=1.1, color=colour,
+                    label=label + f" (dt* = {MEAN_WIDTH}" + ("; raw faint)" if " P1 " in label else ")"))
         elif label.startswith("delta-SPH H/dx=40"):
             ax.plot(t, p, lw=0.9, ls="--", color="C2", label=f"Marrone et al. (2011) {label}")
         elif label.startswith("delta-SPH H/dx=320"):
