@@ -29,12 +29,13 @@ def label(row):
     return "no SPS" if row["physics.turbulence"] in ("", "None", "null") else "SPS"
 
 
-def peak_errors(t, p):
-    """{(peak, kind): (t, value, relative error)} for the raw series and its 5 ms running mean."""
+def peak_errors(t, p, t_fail=None):
+    """{(peak, kind): (t, value, relative error)} for the raw series and its 5 ms running mean; NaN
+    for a window the run did not reach in full (a failed run's ``t_fail`` before the window's end)."""
     out = {}
     for kind, series in (("raw", p), ("5 ms mean", running_mean(t, p, MEAN_WIDTH))):
         for name, (_, value, (lo, hi)) in EXPERIMENT.items():
-            tp, vp = peak(t, series, lo, hi)
+            tp, vp = peak(t, series, lo, hi) if t_fail is None or t_fail >= hi else (np.nan, np.nan)
             out[(name, kind)] = (tp, vp, (vp - value) / value)
     return out
 
@@ -58,7 +59,9 @@ def main():
               f"wall {s.get('wall_time_s', np.nan):.0f} s, fluid {s.get('n_fluid')}, "
               f"E_den_max {s.get('E_den_max', np.nan):.4f} {row.get('reason') or ''}")
     runs.sort(key=lambda r: r[0] != "no SPS")
-    errors = {(lab, probe): peak_errors(data["t"], data[probe]) for lab, _, _, data in runs for probe in PROBES}
+    errors = {(lab, probe): peak_errors(data["t"], data[probe],
+                                        t_fail=None if row["status"] == "ok" else float(data["t"][-1]))
+              for lab, row, _, data in runs for probe in PROBES}
     print("\npeaks at the wall (Pa at s) and error against the experiment "
           f"(first {EXPERIMENT['first'][1]} Pa at {EXPERIMENT['first'][0]} s, "
           f"second {EXPERIMENT['second'][1]} Pa at {EXPERIMENT['second'][0]} s)")
@@ -66,7 +69,7 @@ def main():
     for (lab, probe), e in errors.items():
         for kind in ("raw", "5 ms mean"):
             cells = [f"{e[(n, kind)][1]:7.0f}@{e[(n, kind)][0]:.3f} ({100 * e[(n, kind)][2]:+6.1f} %)"
-                     if np.isfinite(e[(n, kind)][1]) else "(not reached)" for n in EXPERIMENT]
+                     if np.isfinite(e[(n, kind)][1]) else "(not reached in full)" for n in EXPERIMENT]
             print(f"  {lab:7s} {probe:7s} {kind:10s} {cells[0]:>26s} {cells[1]:>26s}")
     labels = [r[0] for r in runs]
     if "SPS" in labels and "no SPS" in labels:
