@@ -76,9 +76,10 @@ FAILURE_TAIL_S = 0.03
 
 def peak_cell(t: np.ndarray, p: np.ndarray, lo: float, hi: float, *, t_fail: float | None = None,
               tail: float = FAILURE_TAIL_S, fmt: str = "{v:.0f}@{t:.3f}") -> str:
-    """The peak over [lo, hi] as text; '(not reached)' when no sample is there. For a failed run
-    (``t_fail`` = its last good time) a peak within ``tail`` of ``t_fail`` is marked as the failure
-    and the peak before that tail is given too."""
+    """The peak over [lo, hi] as text; '(not reached)' when no sample is there, '(window cut at T)'
+    when the series ends inside the window. For a failed run (``t_fail`` = its last good time) a
+    peak within ``tail`` of ``t_fail`` is marked as the failure and the peak before that tail is
+    given too."""
     tp, vp = peak(t, p, lo, hi)
     if not np.isfinite(vp):
         return "(not reached)"
@@ -86,8 +87,8 @@ def peak_cell(t: np.ndarray, p: np.ndarray, lo: float, hi: float, *, t_fail: flo
     if t_fail is not None and tp >= t_fail - tail:
         tb, vb = peak(t, p, lo, t_fail - tail)
         cell += " (failure; before: " + (fmt.format(v=vb, t=tb) if np.isfinite(vb) else "none") + ")"
-    elif t_fail is not None and t_fail < hi:
-        cell += f" (window cut at {t_fail:.3g})"
+    elif float(t[-1]) < hi:  # the run (failed or not) ended inside the window
+        cell += f" (window cut at {float(t[-1]):.3g})"
     return cell
 
 
