@@ -125,7 +125,7 @@ def main():
     print_thesis_check(members)
     plot(members, args.fig_dir or out, f"{out.name}.png",
          f"Lee et al. (2011) dam break, D0 = {args.d0:g} m, time.end = {args.end:g} s"
-         + "".join(f", {s}" for s in args.set) + ": pressure at P (0.02 m up the right wall), E_den, E_div")
+         + "".join(f", {s}" for s in args.set) + "\npressure at P (0.02 m up the right wall), E_den, E_div")
 
 
 if __name__ == "__main__":
