@@ -16,6 +16,7 @@ their workers (or the cluster connection) between runs.
 from __future__ import annotations
 
 import json
+import multiprocessing
 import os
 import sys
 import time
@@ -42,13 +43,33 @@ class MemberOutcome:
 
 
 def _limit_numba_threads() -> None:
-    """One numba thread per member: the members are the parallelism (and numba's OpenMP
-    barrier waits ~100x longer when another process holds the other core)."""
-    os.environ["NUMBA_NUM_THREADS"] = "1"
+    """One numba thread per member in a worker process: the members are the parallelism (and
+    numba's OpenMP barrier waits ~100x longer when another process holds the other core).
+
+    In the calling process itself (an in-process run, e.g. from a test) nothing is changed:
+    numba refuses a ``NUMBA_NUM_THREADS`` that differs from the thread pool it launched, so
+    setting or later restoring the variable there breaks every parallel kernel after it.
+    """
+    if multiprocessing.parent_process() is None and not _in_dask_worker():
+        return
     if "numba" in sys.modules:
         import numba
 
         numba.set_num_threads(1)
+    else:
+        os.environ["NUMBA_NUM_THREADS"] = "1"
+
+
+def _in_dask_worker() -> bool:
+    if "distributed" not in sys.modules:
+        return False
+    try:
+        from distributed import get_worker
+
+        get_worker()
+        return True
+    except (ImportError, ValueError):
+        return False
 
 
 def run_member(case_text: str, out_dir: str, command: str | None = None) -> dict:
