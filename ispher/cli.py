@@ -231,6 +231,62 @@ def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, ou
 
 
 @main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--vary", "variations", multiple=True, required=True, metavar="KEY=SPEC",
+              help="A case key and its values, as for sweep (repeatable; the study is the product): "
+                   "--vary particles.spacing=0.01,0.008 --vary time.cfl=0.05,0.1,0.2.")
+@click.option("--reference", required=True, metavar="REF",
+              help="What each member is measured against: PROBE:peak=VALUE@TIME (A:peak=1576.9@0.348), "
+                   "PROBE:csv=PATH (series t, value; RMS) or finest / PROBE:finest (RMS against the member "
+                   "with the smallest value of every varied key).")
+@click.option("--window", default=None, metavar="T0:T1", help="Measure only inside this time window (s).")
+@click.option("--jobs", type=click.IntRange(min=1), default=None,
+              help="Worker processes (default: the number of cores).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Study directory (default: out/<case stem>_study); one folder per member.")
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+              help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+@_set_option
+@click.option("--quiet", is_flag=True, help="No progress display.")
+def study(case_file, variations, reference, window, jobs, out_dir, scheduler, overrides, quiet):
+    """Run CASE_FILE for every combination of the --vary values, measure each against --reference,
+    and write DIR/study.csv and DIR/study.png (error against wall time, Pareto front marked).
+
+    The members run as a sweep (skip-complete; sweep.csv too). Exit 1 if any member failed
+    (the table and the plot are written all the same).
+    """
+    from .study.driver import run_study
+    from .sweep import SweepError, parse_vary
+    from .study.report import member_label
+
+    out_dir = out_dir or Path("out") / f"{case_file.stem}_study"
+    try:
+        parsed = [parse_vary(v) for v in variations]
+        result = run_study(case_file, parsed, reference=reference, window=window, out_dir=out_dir,
+                           base_overrides=overrides, jobs=jobs, scheduler=scheduler, progress=not quiet,
+                           command="ispher " + " ".join(sys.argv[1:]))
+    except SweepError as err:
+        click.echo(f"ispher: invalid study\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        click.echo(f"\nispher: study interrupted; run the same command again to run only the members not "
+                   f"complete in {out_dir}.", err=True)
+        sys.exit(EXIT_INTERRUPTED)
+    click.echo(f"{len(result.rows)} members ({result.n_failed} failed) against {result.reference.describe()}; "
+               f"{result.table_path}, {result.plot_path}")
+    click.echo("Pareto front (fastest first):")
+    for row in result.front:
+        click.echo(f"  {member_label(row, result.keys)}: {row['wall_time_s']:.3g} s wall, error {row['error']:.4g}")
+    for row in result.rows:
+        if row["status"] != "ok":
+            click.echo(f"  failed: {row['member']}: {row['reason']}", err=True)
+    if result.reference_failed:
+        click.echo(f"ispher: the reference member {result.reference_member} failed: no errors measured", err=True)
+    if result.n_failed:
+        sys.exit(EXIT_FAILED)
+
+
+@main.command()
 @click.argument("run_dir", type=click.Path(file_okay=False, path_type=Path))
 def plot(run_dir):
     """PNGs of RUN_DIR's probe histories (with the case's reference data) and of E_den / E_div,

@@ -363,7 +363,7 @@ def test_many_problems_in_one_error(tmp_path):
           tank: {length: 1.18, height: 0.5}
           fluid_blocks: [{origin: [0.9, 0.0], size: [0.5, 0.12]}]
         ppe: {alpah: 0.3, alpha: 1.5}
-        time: {cfl: 2}
+        time: {cfl: 20}
         probes:
           - {name: A, position: [1.18, 0.01]}
           - {name: A, position: [0.6, 0.3]}
@@ -372,7 +372,7 @@ def test_many_problems_in_one_error(tmp_path):
     msg = str(err)
     assert msg.startswith("invalid case in ") and f"{len(err.problems)} problems" in msg
     for needle in ("particles.spacing = 'abc'", "ppe.alpah: unknown key", "ppe.alpha = 1.5",
-                   "time.cfl = 2: must be <= 1", "time.end: required key missing",
+                   "time.cfl = 20: must be <= 10", "time.end: required key missing",
                    "--set output.interval=-1", "geometry.fluid_blocks[0]: block",
                    "probes[1].name = 'A': duplicate"):
         assert needle in msg, needle

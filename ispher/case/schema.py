@@ -317,7 +317,8 @@ class Time(_Model):
     end: Real = _field(..., "Simulated time at which the run stops.", unit="s", gt=0)
     cfl: Real = _field(
         0.1, "Courant number C in dt <= C D0 / Vmax (thesis 3.17); the main speed-accuracy "
-        "lever.", gt=0.0, le=1.0)
+        "lever. Above 1 a particle may move more than D0 in a step: allowed (to 10) so that "
+        "stability studies can find where the method fails (docs/stability.md).", gt=0.0, le=10.0)
     dt_max: PositiveReal | Literal["auto"] = _field(
         "auto", "Upper bound of the adaptive time step (thesis 3.20); 'auto' leaves it to "
         "the CFL and viscous limits (thesis 3.17-3.18).",

@@ -5,6 +5,7 @@
 - :mod:`.table`    ``sweep.csv`` and the metric plot
 - :mod:`.driver`   ``run_sweep``: the whole ``ispher sweep`` command
 - :mod:`.calibrate` bracketing search of one key against a target
+- :mod:`.measures` error measures against a reference (series RMS, peak in a window), shared with ``ispher study``
 
 Nothing heavy is imported here: numba and the solver load in the worker processes.
 """

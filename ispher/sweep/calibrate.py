@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .measures import read_series, series_rms
 from .members import SweepError, Variation, expand, format_value, resolve_members
 from .runner import make_backend, run_members
 
@@ -64,30 +65,6 @@ class Target:
             f"{self.probe} time series in {self.source} ({len(self.times)} samples, RMS)"
 
 
-def _read_series(path: Path, probe: str, label: str) -> tuple[np.ndarray, np.ndarray]:
-    """(t, value) from a CSV with a header: column ``t`` (or the first) and ``probe`` (or the second)."""
-    try:
-        text = path.read_text()
-    except OSError as err:
-        raise SweepError([f"{label}: cannot read {path}: {err.strerror or err}"]) from None
-    rows = list(csv.reader(io.StringIO(text)))
-    if len(rows) < 3:
-        raise SweepError([f"{label}: {path} needs a header line and at least two rows of t, value"])
-    header = [h.strip() for h in rows[0]]
-    ti = header.index("t") if "t" in header else 0
-    vi = header.index(probe) if probe in header else (1 if len(header) > 1 else None)
-    if vi is None or vi == ti:
-        raise SweepError([f"{label}: {path} has no column for probe {probe!r} (header: {', '.join(header)})"])
-    try:
-        data = np.array([[float(r[ti]), float(r[vi])] for r in rows[1:] if r], dtype=float)
-    except (ValueError, IndexError):
-        raise SweepError([f"{label}: {path}: every row after the header must hold numbers in columns "
-                          f"{header[ti]!r} and {header[vi]!r}"]) from None
-    if not np.all(np.isfinite(data)) or np.any(np.diff(data[:, 0]) <= 0):
-        raise SweepError([f"{label}: {path}: the times must be finite and increasing"])
-    return data[:, 0], data[:, 1]
-
-
 def parse_target(text: str, probe_names: Sequence[str]) -> Target:
     """``PROBE:max=VALUE`` or ``PROBE:csv=PATH``, checked against the case's probe names."""
     label = f"--target {text}"
@@ -106,7 +83,7 @@ def parse_target(text: str, probe_names: Sequence[str]) -> Target:
         if not math.isfinite(value):
             raise SweepError([f"{label}: the target peak {rhs!r} is not a finite number"])
         return Target(probe, "max", value=value, source=text)
-    times, values = _read_series(Path(rhs), probe, label)
+    times, values = read_series(Path(rhs), probe, label)
     return Target(probe, "csv", times=times, values=values, source=rhs)
 
 
@@ -136,12 +113,8 @@ def target_error(target: Target, summary: dict, member_dir: Path) -> tuple[float
     from ..io import read_probes_csv
 
     sim = read_probes_csv(member_dir / "probes.csv")
-    t, p = sim["t"], sim[target.probe]
-    inside = (target.times >= t[0]) & (target.times <= t[-1])
-    if inside.sum() < 2:
-        return None
-    rms = float(np.sqrt(np.mean((np.interp(target.times[inside], t, p) - target.values[inside]) ** 2)))
-    return rms, rms
+    got = series_rms(sim["t"], sim[target.probe], target.times, target.values)
+    return None if got is None else (got[0], got[0])
 
 
 @dataclass

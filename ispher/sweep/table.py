@@ -19,7 +19,7 @@ from typing import Any
 from .members import Member, SweepError, format_value
 
 __all__ = ["DIAGNOSTIC_COLUMNS", "probe_columns", "metric_column", "sweep_rows", "write_sweep_csv",
-           "read_sweep_csv", "plot_metric"]
+           "read_sweep_csv", "plot_metric", "save_png_atomic", "format_cell"]
 
 DIAGNOSTIC_COLUMNS = ("E_den_max", "E_div_max")
 PROBE_STATS = ("max", "t_at_max")
@@ -76,7 +76,8 @@ def sweep_rows(members: Sequence[Member], outcomes: Mapping[str, Any], probe_nam
     return columns, rows
 
 
-def _cell(value: Any) -> str:
+def format_cell(value: Any) -> str:
+    """A table cell: full-precision floats, blank for None / non-finite, one line for text."""
     if value is None:
         return ""
     if isinstance(value, float):
@@ -94,7 +95,7 @@ def write_sweep_csv(path: str | os.PathLike, columns: Sequence[str], rows: Seque
     w = csv.writer(buf, lineterminator="\n")
     w.writerow(columns)
     for row in rows:
-        w.writerow([_cell(row.get(c)) for c in columns])
+        w.writerow([format_cell(row.get(c)) for c in columns])
     write_text_atomic(path, buf.getvalue(), fsync=False)
 
 
@@ -119,14 +120,14 @@ def plot_metric(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, x
     for row in rows:
         groups.setdefault(tuple(row.get(k) for k in other_keys), []).append(row)
     numeric_x = all(_number(r.get(x_key)) is not None for r in rows)
-    labels = list(dict.fromkeys(_cell(r.get(x_key)) for r in rows))
-    xpos = (lambda r: float(r[x_key])) if numeric_x else (lambda r: labels.index(_cell(r.get(x_key))))
+    labels = list(dict.fromkeys(format_cell(r.get(x_key)) for r in rows))
+    xpos = (lambda r: float(r[x_key])) if numeric_x else (lambda r: labels.index(format_cell(r.get(x_key))))
     failed_x = []
     for combo, members in groups.items():
         ok = [r for r in members if r.get("status") == "ok" and _number(r.get(metric)) is not None]
         failed_x += [xpos(r) for r in members if r.get("status") == "failed"]
         ok.sort(key=xpos)
-        label = ", ".join(f"{k} = {_cell(v)}" for k, v in zip(other_keys, combo)) or None
+        label = ", ".join(f"{k} = {format_cell(v)}" for k, v in zip(other_keys, combo)) or None
         if ok:
             ax.plot([xpos(r) for r in ok], [float(r[metric]) for r in ok], "o-", label=label)
     if failed_x:
@@ -141,6 +142,14 @@ def plot_metric(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, x
     if len(groups) > 1 or failed_x:
         ax.legend(fontsize=8)
     fig.tight_layout()
+    return save_png_atomic(fig, path)
+
+
+def save_png_atomic(fig, path: str | os.PathLike) -> Path:
+    """Save a matplotlib figure as PNG via a temporary file and a rename, then close it."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
     fig.savefig(tmp, format="png")
     plt.close(fig)
