@@ -80,7 +80,7 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
     ref = parse_reference(reference, probe_names)
     win = parse_window(window, t_end=min(r.case.time.end for r in resolved), reference=ref)
     keys = [v.key for v in variations]
-    finest = finest_member(members, variations, f"--reference {reference}").name if ref.kind == "finest" else None
+    finest = finest_member(resolved, variations, f"--reference {reference}").name if ref.kind == "finest" else None
 
     out_dir = Path(out_dir)
     sweep = run_sweep(case_file, variations, out_dir=out_dir, base_overrides=base_overrides, jobs=jobs,

@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from ..sweep.measures import peak_in_window, read_series, series_rms
-from ..sweep.members import Member, SweepError, Variation
+from ..sweep.members import Member, ResolvedMember, SweepError, Variation, format_value
 
 __all__ = ["Reference", "Measure", "REFINEMENT_KEYS", "parse_reference", "parse_window", "finest_member",
            "measure", "error_columns"]
@@ -129,22 +129,35 @@ def parse_window(text: str | None, *, t_end: float, reference: Reference | None 
     return t0, t1
 
 
-def finest_member(members: Sequence[Member], variations: Sequence[Variation], label: str) -> Member:
-    """The member with the smallest value of every varied key (it exists: the members are a product)."""
+def _resolved_value(case, key: str):
+    value = case
+    for part in key.split("."):
+        value = getattr(value, part)
+    return value
+
+
+def finest_member(resolved: Sequence[ResolvedMember], variations: Sequence[Variation], label: str) -> Member:
+    """The member with the smallest resolved value of every varied key (it exists: the members are a
+    product). Values are compared as the case holds them (``--vary ppe.tol=1e-4,1e-6`` gives strings
+    that the case reads as numbers)."""
     problems = [f"{label}: --vary {v.key} has no finer direction; the finest member needs every varied "
                 f"key to be one of {', '.join(REFINEMENT_KEYS)} (smaller is finer)"
                 for v in variations if v.key not in REFINEMENT_KEYS]
-    for v in variations:
-        if v.key in REFINEMENT_KEYS and not all(isinstance(x, (int, float)) and not isinstance(x, bool)
-                                                for x in v.values):
-            problems.append(f"{label}: --vary {v.key} has values that are not numbers: "
-                            f"{', '.join(map(str, v.values))}")
-    if len(members) < 2:
+    if len(resolved) < 2:
         problems.append(f"{label}: needs at least two members (one is the reference)")
     if problems:
         raise SweepError(problems)
-    target = {v.key: min(v.values) for v in variations}
-    return next(m for m in members if m.params == target)
+    values = [[_resolved_value(r.case, v.key) for v in variations] for r in resolved]
+    for j, v in enumerate(variations):
+        odd = sorted({format_value(row[j]) for row in values
+                      if isinstance(row[j], bool) or not isinstance(row[j], (int, float))})
+        if odd:
+            problems.append(f"{label}: --vary {v.key} takes values that are not numbers ({', '.join(odd)}); "
+                            "the finest member is the one with the smallest numbers")
+    if problems:
+        raise SweepError(problems)
+    smallest = [min(row[j] for row in values) for j in range(len(variations))]
+    return next(r.member for r, row in zip(resolved, values) if row == smallest)
 
 
 def error_columns(reference: Reference) -> list[str]:

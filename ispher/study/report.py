@@ -38,25 +38,27 @@ def member_label(row: Mapping[str, Any], keys: Sequence[str]) -> str:
 
 def plot_study(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, keys: Sequence[str],
                error_label: str, title: str = "") -> Path:
-    """Log-log PNG of ``error`` against ``wall_time_s`` of the members with an error; each point
-    labelled; the Pareto front joined by a line and listed in a box; failed members listed.
-    Written atomically."""
+    """Log-log PNG of ``error`` against ``wall_time_s`` of the members with an error above 0 (those
+    with error 0 are listed); each point labelled; the Pareto front joined by a line and listed in a
+    box; failed members listed. Written atomically."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    measured = [r for r in rows if r.get("error") is not None and r.get("wall_time_s")]
-    front = sorted((r for r in measured if r.get("pareto") == 1), key=lambda r: r["wall_time_s"])
+    measured = [r for r in rows if r.get("error") is not None and r.get("error") > 0 and r.get("wall_time_s")]
+    exact = [r for r in rows if r.get("error") == 0]  # no place on a log axis: listed instead
+    front = sorted((r for r in rows if r.get("pareto") == 1), key=lambda r: r["wall_time_s"])
+    drawn_front = [r for r in front if r in measured]
     others = [r for r in measured if r.get("pareto") != 1]
     failed = [r for r in rows if r.get("status") != "ok"]
     fig, ax = plt.subplots(figsize=(8.0, 5.2), dpi=110)
     if others:
         ax.plot([r["wall_time_s"] for r in others], [r["error"] for r in others], "o", color="0.55",
                 label="dominated")
-    if front:
-        ax.plot([r["wall_time_s"] for r in front], [r["error"] for r in front], "o-", color="C3", markersize=8,
-                label="Pareto front")
+    if drawn_front:
+        ax.plot([r["wall_time_s"] for r in drawn_front], [r["error"] for r in drawn_front], "o-", color="C3",
+                markersize=8, label="Pareto front")
     for r in measured:
         ax.annotate(member_label(r, keys), (r["wall_time_s"], r["error"]), textcoords="offset points",
                     xytext=(4, 4), fontsize=7)
@@ -72,6 +74,8 @@ def plot_study(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, ke
     else:
         ax.text(0.5, 0.5, "no member has an error value", transform=ax.transAxes, ha="center")
     lines = ["Pareto front (fastest first):"] + [f"  {member_label(r, keys)}" for r in front]
+    if exact:
+        lines += ["error 0 (not drawn):"] + [f"  {member_label(r, keys)}" for r in exact]
     if failed:
         lines += ["failed:"] + [f"  {member_label(r, keys)}" for r in failed]
     ax.text(1.02, 1.0, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=7, family="monospace")
