@@ -10,7 +10,7 @@ Each runs to ``--end`` (default 0.45 s: past the first impact) with no particle 
 Members already complete are skipped (re-running continues a stopped study). The
 markdown (tables, Pareto fronts, failures with their guard messages, the PNGs copied to
 docs/img/) goes to ``--doc`` between the lines ``<!-- study:begin -->`` and
-``<!-- study:end -->``; the hand-written text around them is kept.
+``<!-- study:end -->`` (tools/doc_sections.py); the hand-written text around them is kept.
 
     NUMBA_NUM_THREADS=1 python tools/study_dam_break.py --jobs 1
 """
@@ -23,6 +23,8 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+
+from doc_sections import markdown_table, replace_section  # tools/ is on the path
 
 ROOT = Path(__file__).resolve().parents[1]
 CASE = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
@@ -51,19 +53,19 @@ def _f(text: str, fmt: str) -> str:
     return format(float(text), fmt) if text not in ("", None) else "–"
 
 
-def markdown_table(rows: list[dict], keys: list[str]) -> str:
+def study_table(rows: list[dict], keys: list[str]) -> str:
     head = [*keys, "status", "wall (s)", "steps", "A peak (Pa)", "t peak (s)", "peak error", "t error (ms)",
             "combined", "front"]
-    lines = ["| " + " | ".join(head) + " |", "|" + " --- |" * len(head)]
+    cells = []
     for r in rows:
         ok = r["status"] == "ok"
-        cells = [*(r[k] for k in keys), r["status"], _f(r["wall_time_s"], ".1f"), r["n_steps"] or "–",
-                 _f(r["A_peak"], ".0f"), _f(r["A_t_peak"], ".3f"),
-                 f"{100 * float(r['peak_error']):+.0f} %" if ok and r["peak_error"] else "–",
-                 f"{1000 * float(r['t_peak_error']):+.0f}" if ok and r["t_peak_error"] else "–",
-                 _f(r["error"], ".3f"), "**yes**" if r["pareto"] == "1" else ("no" if r["pareto"] == "0" else "–")]
-        lines.append("| " + " | ".join(map(str, cells)) + " |")
-    return "\n".join(lines)
+        front = "**yes**" if r["pareto"] == "1" else ("no" if r["pareto"] == "0" else "–")
+        cells.append([*(r[k] for k in keys), r["status"], _f(r["wall_time_s"], ".1f"), r["n_steps"] or "–",
+                      _f(r["A_peak"], ".0f"), _f(r["A_t_peak"], ".3f"),
+                      f"{100 * float(r['peak_error']):+.0f} %" if ok and r["peak_error"] else "–",
+                      f"{1000 * float(r['t_peak_error']):+.0f}" if ok and r["t_peak_error"] else "–",
+                      _f(r["error"], ".3f"), front])
+    return markdown_table(head, cells)
 
 
 def section(title: str, out: Path, command: str, keys: list[str], img: Path) -> str:
@@ -72,7 +74,7 @@ def section(title: str, out: Path, command: str, keys: list[str], img: Path) -> 
     shutil.copyfile(out / "study.png", img)
     failed = [r for r in rows if r["status"] != "ok"]
     front = sorted((r for r in rows if r["pareto"] == "1"), key=lambda r: float(r["wall_time_s"]))
-    text = [f"### {title}", "", "```bash", command, "```", "", markdown_table(rows, keys), "",
+    text = [f"### {title}", "", "```bash", command, "```", "", study_table(rows, keys), "",
             "Pareto front (fastest first): " + ", ".join(
                 " ".join(f"{k.rsplit('.', 1)[-1]}={r[k]}" for k in keys) for r in front) + ".", ""]
     if failed:
@@ -81,19 +83,6 @@ def section(title: str, out: Path, command: str, keys: list[str], img: Path) -> 
         text.append("")
     text += [f"![{title}]({img.relative_to(ROOT / 'docs').as_posix()})", ""]
     return "\n".join(text)
-
-
-BEGIN, END = "<!-- study:begin -->", "<!-- study:end -->"
-
-
-def write_between_markers(doc: Path, generated: str, *, title: str) -> None:
-    """Replace what stands between BEGIN and END in ``doc`` (a new doc: the title and the markers)."""
-    text = doc.read_text() if doc.exists() else f"{title}\n\n{BEGIN}\n{END}\n"
-    if BEGIN not in text or END not in text:
-        raise SystemExit(f"{doc} has no {BEGIN} ... {END} lines to replace")
-    head, _, rest = text.partition(BEGIN)
-    _, _, tail = rest.partition(END)
-    doc.write_text(f"{head}{BEGIN}\n{generated.rstrip()}\n{END}{tail}")
 
 
 def main(argv=None) -> None:
@@ -123,7 +112,7 @@ def main(argv=None) -> None:
                 img_dir / "tradeoff_resolution_courant.png"),
         section(f"PPE tolerance (D0 = {args.tol_spacing} m)", tol_out, tol_cmd, ["ppe.tol"],
                 img_dir / "tradeoff_tolerance.png")])
-    write_between_markers(args.doc, generated, title="# Speed-accuracy trade: Hu & Kashiwagi dam break")
+    replace_section(args.doc, "study", generated, title="# Speed-accuracy trade: Hu & Kashiwagi dam break")
     print(f"wrote {args.doc}")
 
 

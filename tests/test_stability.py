@@ -1,0 +1,86 @@
+"""Stability at the extremes, short versions (the full map: tools/stability_map.py, docs/stability.md).
+
+- Large Courant numbers on the coarse Hu & Kashiwagi dam break: the run stops on a guard, through
+  the real command line, with exit 1, a message naming the guard and what to try, summary.json
+  ``status: failed``, and finite probe values up to the last good state (no NaN, no hang); the
+  same case at C = 1 reaches the end.
+- A coarse tank (10 particles over the depth) held at rest: pressure within 2 % of rho g (H - y)
+  at the bottom and mid-depth (the hydrostatic acceptance of tests/test_hydrostatic.py), speed
+  under 1 % of sqrt(g H), drift under a tenth of D0, no particle outside the tank or through a wall.
+"""
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from conftest import CASES, ROOT
+from ispher.guards import GUARDS
+from output_checks import probes_rows
+
+DAM = CASES / "dam_break_hu_kashiwagi.yaml"
+
+
+def run_dam_break(tmp_path, cfl, end):
+    out = tmp_path / f"cfl{cfl}"
+    r = subprocess.run([sys.executable, "-m", "ispher", "run", str(DAM), "--out", str(out), "--quiet",
+                        "--set", "particles.spacing=0.02", "--set", f"time.end={end}", "--set", f"time.cfl={cfl}",
+                        "--set", "output.format=none"], capture_output=True, text=True, timeout=300, cwd=ROOT)
+    return r, out, json.loads((out / "summary.json").read_text())
+
+
+def test_large_courant_number_stops_on_a_guard_not_nan(tmp_path):
+    """Up the ladder C = 4, 8, 10 until a run fails (measured: C = 4 fails at 0.38 s, left_domain;
+    where exactly depends on the step sequence, docs/stability.md)."""
+    for cfl in (4, 8, 10):
+        r, out, s = run_dam_break(tmp_path, cfl, 1.0)
+        if s["status"] != "ok":
+            break
+    assert s["status"] == "failed", "no Courant number up to 10 made the coarse dam break fail"
+    assert r.returncode == 1, r.stderr
+    assert s["guard"] in GUARDS and s["guard"] != "non_finite", s["reason"]  # caught before any NaN
+    assert f"ispher: run failed: {s['guard']}: " in r.stderr and "time.cfl" in r.stderr  # what to try
+    assert s["reason"].startswith(f"{s['guard']}: ") and s["t_end"] < 1.0
+    probes = probes_rows(out / "probes.csv")
+    assert probes["t"][-1] == pytest.approx(s["t_end"]) and all(np.isfinite(v).all() for v in probes.values())
+
+
+def test_the_same_dam_break_at_courant_1_reaches_the_end(tmp_path):
+    r, _, s = run_dam_break(tmp_path, 1.0, 1.0)
+    assert r.returncode == 0, r.stderr
+    assert s["status"] == "ok" and s["t_end"] == pytest.approx(1.0) and s["wall_crossings"] == 0
+
+
+def test_coarse_tank_held_at_rest(make_tank):
+    from ispher.simulation import Simulation
+    from ispher.stability import RestMonitor
+
+    sim = Simulation(make_tank(d0=0.04, end=1.0), progress=False)  # 10 particles over the 0.4 m depth
+    monitor = RestMonitor(sim, every=0.25)
+    result = sim.run(on_step=[monitor])
+    assert result.status == "ok", result.reason
+    assert [round(s.t, 2) for s in monitor.samples] == [0.0, 0.25, 0.5, 0.75, 1.0]
+    w = monitor.worst(after=0.5)
+    assert w["p_error_bottom"] < 0.02 and w["p_error_mid"] < 0.02, w
+    assert w["speed_max"] < 0.01 * math.sqrt(9.81 * 0.4), w
+    assert w["drift_max_d0"] < 0.1 and w["n_outside"] == 0 and w["wall_crossings"] == 0, w
+
+
+def test_rest_monitor_sees_drift_and_leaks(make_tank):
+    from ispher.simulation import Simulation
+    from ispher.stability import RestMonitor
+
+    sim = Simulation(make_tank(d0=0.04, end=0.1), progress=False)
+    monitor = RestMonitor(sim, every=1.0)
+    P = sim.particles
+    start5 = P.x[5].copy()
+    P.x[3] += [0.0, 0.02]  # half a spacing up
+    P.x[5] = [-0.01, 0.2]  # through the left wall
+    P.permute_fluid(np.roll(np.arange(P.n_fluid), 7))  # drift is by particle id, not by row
+    s = monitor.sample(sim)
+    assert s.n_outside == 1
+    assert s.drift_max_d0 == pytest.approx(max(0.5, np.linalg.norm([-0.01, 0.2] - start5) / 0.04))
+    P.x[np.flatnonzero(P.x[:P.n_fluid, 0] < 0)[0]] = [0.02, 0.3]
+    assert monitor.sample(sim).n_outside == 0
