@@ -32,6 +32,10 @@ def main():
     """ispher: incompressible SPH (mixed-source projection ISPH) for coastal wave impact."""
 
 
+_jobs_option = click.option("--jobs", type=click.IntRange(min=1), default=None,
+                            help="Worker processes (default: the number of cores).")
+_scheduler_option = click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                                 help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
 _set_option = click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE",
                            help="Override a case key, dotted (repeatable): --set ppe.alpha=0.3 --set time.end=0.5")
 
@@ -129,17 +133,29 @@ def check(case_file, overrides, schema):
                   f"\nppe.alpha = {case.ppe.alpha} ({case.ppe.alpha_source})"))
 
 
+def _many_runs(kind: str, interrupted: str, run):
+    """``run()`` of a sweep or study: exit 2 on bad input (a SweepError, nothing was run), 130 on Ctrl-C."""
+    from .sweep import SweepError
+
+    try:
+        return run()
+    except SweepError as err:
+        click.echo(f"ispher: invalid {kind}\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        click.echo(f"\nispher: {kind} interrupted; {interrupted}", err=True)
+        sys.exit(EXIT_INTERRUPTED)
+
+
 @main.command()
 @click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--vary", "variations", multiple=True, required=True, metavar="KEY=SPEC",
               help="A case key and its values (repeatable; the sweep is the product): a comma list "
                    "--vary ppe.alpha=0,0.03,1 or a range start:stop:step (stop included) --vary ppe.alpha=0:1:0.05.")
-@click.option("--jobs", type=click.IntRange(min=1), default=None,
-              help="Worker processes (default: the number of cores).")
+@_jobs_option
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Sweep directory (default: out/<case stem>_sweep); one folder per member.")
-@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
-              help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+@_scheduler_option
 @click.option("--metric", default=None, metavar="PROBE:max",
               help="What sweep.png plots against the first varied key (default: the first probe's max).")
 @_set_option
@@ -150,22 +166,15 @@ def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, qu
     Members already complete in DIR (summary.json ok, same resolved case) are skipped, so a
     stopped sweep continues where it was. Exit 1 if any member failed.
     """
-    from .sweep import SweepError, parse_vary
+    from .sweep import parse_vary
     from .sweep.driver import run_sweep
 
     out_dir = out_dir or Path("out") / f"{case_file.stem}_sweep"
-    try:
-        parsed = [parse_vary(v) for v in variations]
-        result = run_sweep(case_file, parsed, out_dir=out_dir, base_overrides=overrides, jobs=jobs,
-                           scheduler=scheduler, metric=metric, progress=not quiet,
-                           command="ispher " + " ".join(sys.argv[1:]))
-    except SweepError as err:
-        click.echo(f"ispher: invalid sweep\n{err}", err=True)
-        sys.exit(EXIT_BAD_INPUT)
-    except KeyboardInterrupt:
-        click.echo(f"\nispher: sweep interrupted; {out_dir}/sweep.csv lists the members finished so far. "
-                   "Run the same command again to run only the rest.", err=True)
-        sys.exit(EXIT_INTERRUPTED)
+    result = _many_runs("sweep", f"{out_dir}/sweep.csv lists the members finished so far. Run the same command "
+                        "again to run only the rest.", lambda: run_sweep(
+                            case_file, [parse_vary(v) for v in variations], out_dir=out_dir,
+                            base_overrides=overrides, jobs=jobs, scheduler=scheduler, metric=metric,
+                            progress=not quiet, command="ispher " + " ".join(sys.argv[1:])))
     n = len(result.rows)
     click.echo(f"{n} members: {n - result.n_failed} ok ({result.n_skipped} already complete), "
                f"{result.n_failed} failed; {result.table_path}, {result.plot_path}")
@@ -240,12 +249,10 @@ def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, ou
                    "PROBE:csv=PATH (series t, value; RMS) or finest / PROBE:finest (RMS against the member "
                    "with the smallest value of every varied key).")
 @click.option("--window", default=None, metavar="T0:T1", help="Measure only inside this time window (s).")
-@click.option("--jobs", type=click.IntRange(min=1), default=None,
-              help="Worker processes (default: the number of cores).")
+@_jobs_option
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Study directory (default: out/<case stem>_study); one folder per member.")
-@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
-              help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+@_scheduler_option
 @_set_option
 @click.option("--quiet", is_flag=True, help="No progress display.")
 def study(case_file, variations, reference, window, jobs, out_dir, scheduler, overrides, quiet):
@@ -256,22 +263,15 @@ def study(case_file, variations, reference, window, jobs, out_dir, scheduler, ov
     (the table and the plot are written all the same).
     """
     from .study.driver import run_study
-    from .sweep import SweepError, parse_vary
     from .study.report import member_label
+    from .sweep import parse_vary
 
     out_dir = out_dir or Path("out") / f"{case_file.stem}_study"
-    try:
-        parsed = [parse_vary(v) for v in variations]
-        result = run_study(case_file, parsed, reference=reference, window=window, out_dir=out_dir,
-                           base_overrides=overrides, jobs=jobs, scheduler=scheduler, progress=not quiet,
-                           command="ispher " + " ".join(sys.argv[1:]))
-    except SweepError as err:
-        click.echo(f"ispher: invalid study\n{err}", err=True)
-        sys.exit(EXIT_BAD_INPUT)
-    except KeyboardInterrupt:
-        click.echo(f"\nispher: study interrupted; run the same command again to run only the members not "
-                   f"complete in {out_dir}.", err=True)
-        sys.exit(EXIT_INTERRUPTED)
+    result = _many_runs("study", f"run the same command again to run only the members not complete in {out_dir}.",
+                        lambda: run_study(case_file, [parse_vary(v) for v in variations], reference=reference,
+                                          window=window, out_dir=out_dir, base_overrides=overrides, jobs=jobs,
+                                          scheduler=scheduler, progress=not quiet,
+                                          command="ispher " + " ".join(sys.argv[1:])))
     click.echo(f"{len(result.rows)} members ({result.n_failed} failed) against {result.reference.describe()}; "
                f"{result.table_path}, {result.plot_path}")
     click.echo("Pareto front (fastest first):")

@@ -12,6 +12,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..sweep.driver import SweepResult, run_sweep
 from ..sweep.members import SweepError, Variation, expand, resolve_members
 from .pareto import pareto_front
 from .reference import Reference, error_columns, finest_member, measure, parse_reference, parse_window
@@ -25,12 +26,14 @@ STUDY_PNG = "study.png"
 
 @dataclass
 class StudyResult:
-    out_dir: Path
+    """The study's rows (as in study.csv), its files, and the sweep that ran the members."""
+
     reference: Reference
+    keys: list[str]
     rows: list[dict]
+    sweep: SweepResult
     table_path: Path
     plot_path: Path
-    keys: list[str]
     reference_member: str | None = None
 
     @property
@@ -70,8 +73,6 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
     the members' cases, the reference (probe name, form, data file), the window, and for
     ``finest`` that every varied key has a finer direction.
     """
-    from ..sweep.driver import run_sweep
-
     if not variations:
         raise SweepError(["give at least one --vary KEY=SPEC"])
     members = expand(variations)
@@ -120,4 +121,4 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
     span = f", window {win[0]:g}-{win[1]:g} s" if win else ""
     plot_path = plot_study(out_dir / STUDY_PNG, rows, keys=keys, error_label=f"error ({unit})",
                            title=f"{Path(case_file).name}: error against {ref.describe()}{span}")
-    return StudyResult(out_dir, ref, rows, table_path, plot_path, keys, finest)
+    return StudyResult(ref, keys, rows, sweep, table_path, plot_path, finest)
