@@ -249,13 +249,15 @@ def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, ou
                    "PROBE:csv=PATH (series t, value; RMS) or finest / PROBE:finest (RMS against the member "
                    "with the smallest value of every varied key).")
 @click.option("--window", default=None, metavar="T0:T1", help="Measure only inside this time window (s).")
+@click.option("--smooth", default=None, metavar="SECONDS",
+              help="Measure the members' series after a centred running mean over SECONDS (e.g. 0.002).")
 @_jobs_option
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Study directory (default: out/<case stem>_study); one folder per member.")
 @_scheduler_option
 @_set_option
 @click.option("--quiet", is_flag=True, help="No progress display.")
-def study(case_file, variations, reference, window, jobs, out_dir, scheduler, overrides, quiet):
+def study(case_file, variations, reference, window, smooth, jobs, out_dir, scheduler, overrides, quiet):
     """Run CASE_FILE for every combination of the --vary values, measure each against --reference,
     and write DIR/study.csv and DIR/study.png (error against wall time, Pareto front marked).
 
@@ -269,11 +271,12 @@ def study(case_file, variations, reference, window, jobs, out_dir, scheduler, ov
     out_dir = out_dir or Path("out") / f"{case_file.stem}_study"
     result = _many_runs("study", f"run the same command again to run only the members not complete in {out_dir}.",
                         lambda: run_study(case_file, [parse_vary(v) for v in variations], reference=reference,
-                                          window=window, out_dir=out_dir, base_overrides=overrides, jobs=jobs,
-                                          scheduler=scheduler, progress=not quiet,
+                                          window=window, smooth=smooth, out_dir=out_dir, base_overrides=overrides,
+                                          jobs=jobs, scheduler=scheduler, progress=not quiet,
                                           command="ispher " + " ".join(sys.argv[1:])))
-    click.echo(f"{len(result.rows)} members ({result.n_failed} failed) against {result.reference.describe()}; "
-               f"{result.table_path}, {result.plot_path}")
+    smoothed = f" ({1000 * result.smooth:g} ms running mean)" if result.smooth else ""
+    click.echo(f"{len(result.rows)} members ({result.n_failed} failed) against {result.reference.describe()}"
+               f"{smoothed}; {result.table_path}, {result.plot_path}")
     click.echo("Pareto front (fastest first):")
     for row in result.front:
         click.echo(f"  {member_label(row, result.keys)}: {row['wall_time_s']:.3g} s wall, error {row['error']:.4g}")

@@ -231,7 +231,7 @@ def test_cli_study_with_a_failing_member(tmp_path):
     out = tmp_path / "study"
     r = subprocess.run([sys.executable, "-m", "ispher", "study", str(case), "--vary", "time.cfl=0.1,0.2",
                         "--vary", "ppe.max_iter=500,1", "--reference", f"bottom:peak={RHO_G_H}@0.04",
-                        "--window", "0.01:0.05", "--jobs", "2", "--out", str(out), "--quiet"],
+                        "--window", "0.01:0.05", "--smooth", "0.002", "--jobs", "2", "--out", str(out), "--quiet"],
                        capture_output=True, text=True, timeout=300, env={**os.environ, "CI": ""})
     assert r.returncode == 1, r.stderr
     rows = read_sweep_csv(out / "study.csv")
@@ -247,4 +247,39 @@ def test_cli_study_with_a_failing_member(tmp_path):
         assert 0.01 <= float(x["bottom_t_peak"]) <= 0.05  # the window
     front = r.stdout.split("Pareto front (fastest first):\n")[1]
     assert "max_iter=1:" not in front and "max_iter=500:" in front
-    assert "4 members (2 failed)" in r.stdout and (out / "study.png").exists()
+    assert "4 members (2 failed) against bottom peak 3924 at 0.04 s (2 ms running mean)" in r.stdout
+    assert (out / "study.png").exists()
+
+
+# --------------------------------------------------------------------------- smoothing
+def test_running_mean_keeps_a_line_and_spreads_a_one_step_spike():
+    from ispher.sweep.measures import running_mean
+
+    t = np.concatenate([np.linspace(0.0, 0.5, 501), np.linspace(0.5, 1.0, 51)[1:]])  # uneven steps
+    line = 3.0 * t + 1.0
+    inner = (t > 0.01) & (t < 0.99)
+    assert np.allclose(running_mean(t, line, 0.02)[inner], line[inner])
+    spike = np.zeros_like(t)
+    spike[250] = 1000.0  # at t = 0.25, steps of 1 ms: the triangle's area is 1000 * 0.001 = 1
+    smoothed = running_mean(t, spike, 0.01)
+    assert smoothed[250] == pytest.approx(100.0) and smoothed.max() == pytest.approx(100.0)
+    assert np.trapezoid(smoothed, t) == pytest.approx(1.0, rel=1e-2)  # area kept
+    with pytest.raises(ValueError, match="> 0 s"):
+        running_mean(t, line, 0.0)
+
+
+def test_smoothed_peak_measure_and_bad_smooth():
+    from ispher.study.reference import parse_smooth
+
+    ref = parse_reference("A:peak=100@0.25", ["A"])
+    t = np.linspace(0.0, 0.5, 501)
+    p = np.zeros_like(t)
+    p[250] = 1000.0
+    assert measure(ref, t, p).columns["A_peak"] == 1000.0
+    smoothed = measure(ref, t, p, smooth=parse_smooth("0.01", t_end=0.5))
+    assert smoothed.columns["A_peak"] == pytest.approx(100.0)  # flat within +-4 ms of the spike: the first
+    dt = smoothed.columns["t_peak_error"]
+    assert -0.0045 < dt < 0 and smoothed.error == pytest.approx(abs(dt) / 0.25, abs=1e-6)
+    for bad in ("0", "-1", "x", "0.6"):
+        with pytest.raises(SweepError, match=f"--smooth {bad}: expected a running-mean width"):
+            parse_smooth(bad, t_end=0.5)

@@ -15,7 +15,8 @@ from pathlib import Path
 from ..sweep.driver import SweepResult, run_sweep
 from ..sweep.members import SweepError, Variation, expand, resolve_members
 from .pareto import pareto_front
-from .reference import Reference, error_columns, finest_member, measure, parse_reference, parse_window
+from .reference import (Reference, error_columns, finest_member, measure, parse_reference, parse_smooth,
+                        parse_window)
 from .report import plot_study, study_columns, write_study_csv
 
 __all__ = ["StudyResult", "run_study", "STUDY_CSV", "STUDY_PNG"]
@@ -35,6 +36,7 @@ class StudyResult:
     table_path: Path
     plot_path: Path
     reference_member: str | None = None
+    smooth: float | None = None
 
     @property
     def front(self) -> list[dict]:
@@ -63,11 +65,12 @@ def _probe_series(folder: Path, probe: str):
 
 
 def run_study(case_file: str | Path, variations: Sequence[Variation], *, reference: str, out_dir: str | Path,
-              window: str | None = None, base_overrides: Sequence[str] = (), jobs: int | None = None,
+              window: str | None = None, smooth: str | None = None, base_overrides: Sequence[str] = (), jobs: int | None = None,
               scheduler: str | None = None, backend=None, progress: bool = True, command: str | None = None,
               ) -> StudyResult:
     """Run the product of ``variations`` on ``case_file`` into ``out_dir`` and measure every member
-    against ``reference`` (a REF string, :mod:`.reference`), within ``window`` (``t0:t1``).
+    against ``reference`` (a REF string, :mod:`.reference`), within ``window`` (``t0:t1``), after a
+    running mean over ``smooth`` seconds when given.
 
     Everything is validated before anything runs (:class:`SweepError` lists the problems):
     the members' cases, the reference (probe name, form, data file), the window, and for
@@ -79,7 +82,9 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
     resolved = resolve_members(case_file, members, base_overrides=base_overrides)
     probe_names = list(dict.fromkeys(p.name for r in resolved for p in r.case.probes))
     ref = parse_reference(reference, probe_names)
-    win = parse_window(window, t_end=min(r.case.time.end for r in resolved), reference=ref)
+    t_end = min(r.case.time.end for r in resolved)
+    win = parse_window(window, t_end=t_end, reference=ref)
+    width = parse_smooth(smooth, t_end=t_end)
     keys = [v.key for v in variations]
     finest = finest_member(resolved, variations, f"--reference {reference}").name if ref.kind == "finest" else None
 
@@ -107,7 +112,7 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
             elif ref.kind == "finest" and finest_series is None:
                 row["note"] = f"the reference member {finest} failed: nothing to compare with"
             else:
-                got = measure(ref, *series, window=win, finest=finest_series)
+                got = measure(ref, *series, window=win, finest=finest_series, smooth=width)
                 row.update(got.columns)
                 row["note"] = got.note
         rows.append(row)
@@ -118,7 +123,8 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
     table_path = write_study_csv(out_dir / STUDY_CSV, study_columns(keys, err_cols), rows)
     unit = "dimensionless: sqrt(peak_error² + (t_peak_error/TIME)²)" if ref.kind == "peak" else \
         f"RMS of {ref.probe} (probe units)"
-    span = f", window {win[0]:g}-{win[1]:g} s" if win else ""
+    span = (f", window {win[0]:g}-{win[1]:g} s" if win else "") + (f", {1000 * width:g} ms running mean"
+                                                                  if width else "")
     plot_path = plot_study(out_dir / STUDY_PNG, rows, keys=keys, error_label=f"error ({unit})",
                            title=f"{Path(case_file).name}: error against {ref.describe()}{span}")
-    return StudyResult(ref, keys, rows, sweep, table_path, plot_path, finest)
+    return StudyResult(ref, keys, rows, sweep, table_path, plot_path, finest, width)

@@ -18,6 +18,10 @@ REF forms (PROBE is a probe name of the case):
     ``ppe.tol``, ``time.dt_max``; smaller is finer); ``error`` = the RMS of each member
     against its series on its own times, as for ``csv``. ``finest`` alone takes the case's
     first probe. The reference member itself has no error (it is the reference).
+
+``--smooth SECONDS`` measures the members' series after a centred running mean over that
+width (:func:`ispher.sweep.measures.running_mean`): a raw ISPH pressure history carries
+one-step spikes that a transducer of finite response time would not record.
 """
 from __future__ import annotations
 
@@ -28,11 +32,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..sweep.measures import peak_in_window, read_series, series_rms
+from ..sweep.measures import peak_in_window, read_series, running_mean, series_rms
 from ..sweep.members import Member, ResolvedMember, SweepError, Variation, format_value
 
-__all__ = ["Reference", "Measure", "REFINEMENT_KEYS", "parse_reference", "parse_window", "finest_member",
-           "measure", "error_columns"]
+__all__ = ["Reference", "Measure", "REFINEMENT_KEYS", "parse_reference", "parse_window", "parse_smooth",
+           "finest_member", "measure", "error_columns"]
 
 #: varied keys for which a smaller value is a finer (more accurate, more expensive) run
 REFINEMENT_KEYS = ("particles.spacing", "time.cfl", "ppe.tol", "time.dt_max")
@@ -136,6 +140,17 @@ def _resolved_value(case, key: str):
     return value
 
 
+def parse_smooth(text: str | None, *, t_end: float) -> float | None:
+    """``--smooth SECONDS``: a running-mean width > 0 and shorter than the members' ``time.end``."""
+    if text is None:
+        return None
+    width = _finite(text)
+    if width is None or not 0 < width < t_end:
+        raise SweepError([f"--smooth {text}: expected a running-mean width in seconds, > 0 and below the "
+                          f"members' time.end = {t_end:g} s (e.g. 0.002)"])
+    return width
+
+
 def finest_member(resolved: Sequence[ResolvedMember], variations: Sequence[Variation], label: str) -> Member:
     """The member with the smallest resolved value of every varied key (it exists: the members are a
     product). Values are compared as the case holds them (``--vary ppe.tol=1e-4,1e-6`` gives strings
@@ -170,12 +185,19 @@ def error_columns(reference: Reference) -> list[str]:
 
 def measure(reference: Reference, t: np.ndarray, values: np.ndarray, *,
             window: tuple[float, float] | None = None,
-            finest: tuple[np.ndarray, np.ndarray] | None = None) -> Measure:
+            finest: tuple[np.ndarray, np.ndarray] | None = None, smooth: float | None = None) -> Measure:
     """A member's error from its probe series (``t``, ``values``) against ``reference``.
 
-    ``finest``: the reference member's (t, values), for ``kind == 'finest'``.
+    ``finest``: the reference member's (t, values), for ``kind == 'finest'``. ``smooth``: a
+    centred running mean over this many seconds is taken of the member's series (and of the
+    finest member's) before measuring, as a transducer of that response time would see it;
+    measured data (``csv``, ``peak``) are taken as they are.
     """
     cols = {c: None for c in error_columns(reference)}
+    if smooth is not None:
+        values = running_mean(t, values, smooth)
+        if finest is not None:
+            finest = (finest[0], running_mean(*finest, smooth))
     if reference.kind == "peak":
         got = peak_in_window(t, values, window=window)
         if got is None:

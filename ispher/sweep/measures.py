@@ -3,7 +3,8 @@
 - :func:`read_series`: a reference time series (t, value) from a CSV file;
 - :func:`series_rms`: RMS difference of a run's series against reference samples, the run
   interpolated (linearly) onto the reference times that lie inside the run's span;
-- :func:`peak_in_window`: a series' maximum and its time, optionally inside a window.
+- :func:`peak_in_window`: a series' maximum and its time, optionally inside a window;
+- :func:`running_mean`: a centred running mean over a time width (a transducer's finite response).
 
 All take plain arrays; none runs anything.
 """
@@ -17,7 +18,7 @@ import numpy as np
 
 from .members import SweepError
 
-__all__ = ["read_series", "series_rms", "peak_in_window", "in_window"]
+__all__ = ["read_series", "series_rms", "peak_in_window", "in_window", "running_mean"]
 
 
 def read_series(path: Path, probe: str, label: str) -> tuple[np.ndarray, np.ndarray]:
@@ -83,3 +84,26 @@ def peak_in_window(t: np.ndarray, values: np.ndarray, *, window: tuple[float, fl
         return None
     k = use[np.argmax(values[use])]
     return float(values[k]), float(t[k])
+
+
+def _integral_to(t: np.ndarray, values: np.ndarray, cum: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """The integral of the piecewise-linear series from t[0] to each time s (t[0] <= s <= t[-1])."""
+    j = np.clip(np.searchsorted(t, s, side="right") - 1, 0, len(t) - 2)
+    vs = np.interp(s, t, values)
+    return cum[j] + (s - t[j]) * (values[j] + vs) / 2
+
+
+def running_mean(t: np.ndarray, values: np.ndarray, width: float) -> np.ndarray:
+    """At each sample, the mean of the series over ``[t - width/2, t + width/2]`` (clipped to the
+    series' span), the series taken as piecewise linear between its samples (exact for it, so
+    uneven time steps weigh correctly). A one-step spike of height H over steps of dt comes out
+    at about H dt / width."""
+    t, values = np.asarray(t, float), np.asarray(values, float)
+    if not width > 0:
+        raise ValueError(f"the running-mean width must be > 0 s, got {width!r}")
+    if len(t) < 2:
+        return values.copy()
+    cum = np.concatenate([[0.0], np.cumsum(np.diff(t) * (values[1:] + values[:-1]) / 2)])
+    a = np.maximum(t - width / 2, t[0])
+    b = np.minimum(t + width / 2, t[-1])
+    return (_integral_to(t, values, cum, b) - _integral_to(t, values, cum, a)) / (b - a)
