@@ -65,8 +65,8 @@ def _probe_series(folder: Path, probe: str):
 
 
 def run_study(case_file: str | Path, variations: Sequence[Variation], *, reference: str, out_dir: str | Path,
-              window: str | None = None, smooth: str | None = None, base_overrides: Sequence[str] = (), jobs: int | None = None,
-              scheduler: str | None = None, backend=None, progress: bool = True, command: str | None = None,
+              window: str | None = None, smooth: str | None = None, base_overrides: Sequence[str] = (),
+              jobs: int | None = None, scheduler: str | None = None, backend=None, progress: bool = True, command: str | None = None,
               ) -> StudyResult:
     """Run the product of ``variations`` on ``case_file`` into ``out_dir`` and measure every member
     against ``reference`` (a REF string, :mod:`.reference`), within ``window`` (``t0:t1``), after a
@@ -121,8 +121,7 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
         row["pareto"] = (1 if on else 0) if row["error"] is not None else None
 
     table_path = write_study_csv(out_dir / STUDY_CSV, study_columns(keys, err_cols), rows)
-    unit = "dimensionless: sqrt(peak_error² + (t_peak_error/TIME)²)" if ref.kind == "peak" else \
-        f"RMS of {ref.probe} (probe units)"
+    unit = "√(peak_error² + (t_peak_error/TIME)²)" if ref.kind == "peak" else f"RMS of {ref.probe}, probe units"
     span = (f", window {win[0]:g}-{win[1]:g} s" if win else "") + (f", {1000 * width:g} ms running mean"
                                                                   if width else "")
     plot_path = plot_study(out_dir / STUDY_PNG, rows, keys=keys, error_label=f"error ({unit})",

@@ -52,7 +52,7 @@ def plot_study(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, ke
     drawn_front = [r for r in front if r in measured]
     others = [r for r in measured if r.get("pareto") != 1]
     failed = [r for r in rows if r.get("status") != "ok"]
-    fig, ax = plt.subplots(figsize=(8.0, 5.2), dpi=110)
+    fig, ax = plt.subplots(figsize=(8.4, 5.2), dpi=110)
     if others:
         ax.plot([r["wall_time_s"] for r in others], [r["error"] for r in others], "o", color="0.55",
                 label="dominated")
@@ -68,9 +68,11 @@ def plot_study(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, ke
         ax.set_xscale("log")
         ax.set_yscale("log")
         plain = FuncFormatter(lambda v, _pos: f"{v:g}")
+        sparse = FuncFormatter(lambda v, _pos: f"{v:g}" if f"{v:e}"[0] in "25" else "")  # 2 and 5 of a decade
         for axis in (ax.xaxis, ax.yaxis):
             axis.set_major_formatter(plain)
-            axis.set_minor_formatter(plain)
+            axis.set_minor_formatter(sparse)
+        ax.margins(0.12)
     else:
         ax.text(0.5, 0.5, "no member has an error value", transform=ax.transAxes, ha="center")
     lines = ["Pareto front (fastest first):"] + [f"  {member_label(r, keys)}" for r in front]
@@ -78,12 +80,12 @@ def plot_study(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, ke
         lines += ["error 0 (not drawn):"] + [f"  {member_label(r, keys)}" for r in exact]
     if failed:
         lines += ["failed:"] + [f"  {member_label(r, keys)}" for r in failed]
-    ax.text(1.02, 1.0, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=7, family="monospace")
+    ax.text(1.03, 1.0, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=7, family="monospace")
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel(error_label)
     ax.set_title(title, fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     if measured:
-        ax.legend(fontsize=8, loc="lower left")
-    fig.tight_layout()
+        ax.legend(fontsize=8, loc="best")
+    fig.tight_layout(rect=(0.0, 0.0, 0.8, 1.0))  # the right fifth holds the list
     return save_png_atomic(fig, path)
