@@ -58,13 +58,12 @@ def _f(text: str, fmt: str) -> str:
 def _measured(r: dict) -> list[str]:
     ok = r["status"] == "ok" and r["error"] != ""
     front = "**yes**" if r["pareto"] == "1" else ("no" if r["pareto"] == "0" else "–")
-    return [_f(r["A_peak"], ".0f"), _f(r["A_t_peak"], ".3f"),
-            f"{100 * float(r['peak_error']):+.0f} %" if ok else "–",
+    return [_f(r["A_peak"], ".0f"), f"{100 * float(r['peak_error']):+.0f} %" if ok else "–",
             f"{1000 * float(r['t_peak_error']):+.0f}" if ok else "–", _f(r["error"], ".3f"), front]
 
 
 def study_table(raw: list[dict], smooth: list[dict], keys: list[str], width: str) -> str:
-    measured = ["A peak (Pa)", "t peak (s)", "peak error", "t error (ms)", "combined", "front"]
+    measured = ["A peak (Pa)", "peak error", "t error (ms)", "combined", "front"]
     head = [*keys, "status", "wall (s)", "steps", *(f"raw: {m}" for m in measured),
             *(f"{width}: {m}" for m in measured)]
     cells = [[*(r[k] for k in keys), r["status"], _f(r["wall_time_s"], ".1f"), r["n_steps"] or "–",

@@ -9,6 +9,7 @@ ok member has no error, or ``reference member``). Numbers are written in full pr
 from __future__ import annotations
 
 import os
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -83,9 +84,9 @@ def plot_study(path: str | os.PathLike, rows: Sequence[Mapping[str, Any]], *, ke
     ax.text(1.03, 1.0, "\n".join(lines), transform=ax.transAxes, va="top", fontsize=7, family="monospace")
     ax.set_xlabel("wall time (s)")
     ax.set_ylabel(error_label)
-    ax.set_title(title, fontsize=9)
+    ax.set_title(textwrap.fill(title, 80), fontsize=9)
     ax.grid(True, which="both", alpha=0.3)
     if measured:
         ax.legend(fontsize=8, loc="best")
-    fig.tight_layout(rect=(0.0, 0.0, 0.8, 1.0))  # the right fifth holds the list
+    fig.tight_layout()  # makes room for the list right of the axes
     return save_png_atomic(fig, path)
