@@ -2,7 +2,8 @@
 
 1. **Courant ladder** on the coarse Hu & Kashiwagi dam break: ``ispher sweep`` over
    ``particles.spacing`` x ``time.cfl`` (to 10, the schema's bound) to ``--end`` (1 s), and
-   the same at α = 0 and α = 1 (the two pure source terms). Each member either reaches
+   the same at α = 0 and α = 1 (the two pure source terms), and α = 0, 0.05, 1 at the coarse
+   resolution of 10 particles over the water column (D0 = 0.012 m). Each member either reaches
    the end or stops on a guard; the table gives the guard, the time and the step it fired
    at, and its message.
 2. **Hydrostatic hold**: ``cases/hydrostatic.yaml`` at rest for ``--hold`` (20 s) at each
@@ -94,6 +95,7 @@ def main(argv=None) -> None:
     ap.add_argument("--spacings", default="0.02,0.01")
     ap.add_argument("--cfls", default="0.4,1,2,4,8,10")
     ap.add_argument("--alpha-cfls", default="0.1,1,4")
+    ap.add_argument("--coarse-spacing", default="0.012", help="D0 of the coarse dam break (0.12 m / 10)")
     ap.add_argument("--end", default="1.0")
     ap.add_argument("--hold", type=float, default=20.0)
     ap.add_argument("--hold-spacings", default="0.04")
@@ -116,6 +118,10 @@ def main(argv=None) -> None:
                     args.jobs)
         parts += ["### α = 0 and α = 1 (dam break, D0 = 0.01 m)", "", "```bash", cmd, "```", "",
                   ladder_table(out, ["ppe.alpha", "time.cfl"]), ""]
+        out = args.out / "coarse"
+        cmd = sweep(out, ["ppe.alpha=0,0.05,1"], [*base, f"particles.spacing={args.coarse_spacing}"], args.jobs)
+        parts += [f"### Coarse resolution (dam break, D0 = {args.coarse_spacing} m: 10 particles over the 0.12 m "
+                  "column, C = 0.1)", "", "```bash", cmd, "```", "", ladder_table(out, ["ppe.alpha"]), ""]
         replace_section(args.doc, "stability-ladder", "\n".join(parts), title=TITLE)
     if not args.skip_hold:
         parts = [stamp, "", "### Hydrostatic hold", ""]

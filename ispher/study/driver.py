@@ -15,7 +15,7 @@ from pathlib import Path
 from ..sweep.driver import SweepResult, run_sweep
 from ..sweep.members import SweepError, Variation, expand, resolve_members
 from .pareto import pareto_front
-from .reference import (Reference, error_columns, finest_member, measure, parse_reference, parse_smooth,
+from .reference import (Measure, Reference, error_columns, finest_member, measure, parse_reference, parse_smooth,
                         parse_window)
 from .report import plot_study, study_columns, write_study_csv
 
@@ -64,10 +64,20 @@ def _probe_series(folder: Path, probe: str):
     return (data["t"], data[probe]) if probe in data else None
 
 
+def _measure_member(ref: Reference, folder: Path, finest: str | None, finest_series, *, window, smooth) -> Measure:
+    """An ok member's measure, or an empty one whose note says why there is none."""
+    series = _probe_series(folder, ref.probe)
+    if series is None:
+        return Measure(None, {}, f"no readable {ref.probe} series in probes.csv")
+    if ref.kind == "finest" and finest_series is None:
+        return Measure(None, {}, f"the reference member {finest} failed: nothing to compare with")
+    return measure(ref, *series, window=window, finest=finest_series, smooth=smooth)
+
+
 def run_study(case_file: str | Path, variations: Sequence[Variation], *, reference: str, out_dir: str | Path,
               window: str | None = None, smooth: str | None = None, base_overrides: Sequence[str] = (),
-              jobs: int | None = None, scheduler: str | None = None, backend=None, progress: bool = True, command: str | None = None,
-              ) -> StudyResult:
+              jobs: int | None = None, scheduler: str | None = None, backend=None, progress: bool = True,
+              command: str | None = None) -> StudyResult:
     """Run the product of ``variations`` on ``case_file`` into ``out_dir`` and measure every member
     against ``reference`` (a REF string, :mod:`.reference`), within ``window`` (``t0:t1``), after a
     running mean over ``smooth`` seconds when given.
@@ -106,15 +116,9 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
         if m.name == finest:
             row["note"] = "reference member"
         elif m.name in ok:
-            series = _probe_series(out_dir / m.name, ref.probe)
-            if series is None:
-                row["note"] = f"no readable {ref.probe} series in probes.csv"
-            elif ref.kind == "finest" and finest_series is None:
-                row["note"] = f"the reference member {finest} failed: nothing to compare with"
-            else:
-                got = measure(ref, *series, window=win, finest=finest_series, smooth=width)
-                row.update(got.columns)
-                row["note"] = got.note
+            got = _measure_member(ref, out_dir / m.name, finest, finest_series, window=win, smooth=width)
+            row.update(got.columns)
+            row["note"] = got.note
         rows.append(row)
         points.append((row["wall_time_s"], row["error"]) if row["error"] is not None else None)
     for row, on in zip(rows, pareto_front(points)):
