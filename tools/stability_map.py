@@ -93,7 +93,7 @@ def hold(spacing: float, end: float, every: float) -> tuple[str, str]:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--spacings", default="0.02,0.01")
-    ap.add_argument("--cfls", default="0.4,1,2,4,8,10")
+    ap.add_argument("--cfls", default="0.4,1,2,3,4,8,10")
     ap.add_argument("--alpha-cfls", default="0.1,1,4")
     ap.add_argument("--coarse-spacing", default="0.012", help="D0 of the coarse dam break (0.12 m / 10)")
     ap.add_argument("--end", default="1.0")

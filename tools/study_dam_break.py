@@ -4,8 +4,8 @@ Three studies against the experiment's first peak at A (1576.9 Pa at 0.348 s):
 
 1. resolution x Courant number: ``--vary particles.spacing=... --vary time.cfl=...`` at the
    case's PPE tolerance;
-2. a finer spacing (``--fine-spacing``) at the larger Courant numbers only (the small ones
-   cost too much here);
+2. a finer spacing (``--fine-spacing``, 0.004 m) at ``--fine-cfls`` (the most
+   expensive study; drop the small Courant numbers when time is short);
 3. PPE tolerance: ``--vary ppe.tol=...`` at one spacing and the case's Courant number.
 
 Each runs to ``--end`` (default 0.45 s: past the first impact) with no particle output,
@@ -101,8 +101,8 @@ def main(argv=None) -> None:
     ap.add_argument("--cfls", default="0.05,0.1,0.2,0.4")
     ap.add_argument("--tols", default="1e-4,1e-6,1e-8,1e-10")
     ap.add_argument("--tol-spacing", default="0.01")
-    ap.add_argument("--fine-spacing", default="0.004", help="a finer spacing run only at --fine-cfls ('' skips it)")
-    ap.add_argument("--fine-cfls", default="0.2,0.4")
+    ap.add_argument("--fine-spacing", default="0.004", help="a finer spacing, its own study ('' skips it)")
+    ap.add_argument("--fine-cfls", default="0.05,0.1,0.2,0.4")
     ap.add_argument("--end", default="0.45")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "study_dam_break")
@@ -120,7 +120,8 @@ def main(argv=None) -> None:
                 [f"particles.spacing={args.spacings}", f"time.cfl={args.cfls}"], base, keys, args,
                 "tradeoff_resolution_courant")]
     if args.fine_spacing:
-        sections.append(section(f"Finer: D0 = {args.fine_spacing} m at the larger Courant numbers",
+        sections.append(section(f"Finer: D0 = {args.fine_spacing} m (a separate study: the product above would "
+                                "repeat its members)",
                                 args.out / "fine", [f"time.cfl={args.fine_cfls}"],
                                 [*base, f"particles.spacing={args.fine_spacing}"], ["time.cfl"], args,
                                 "tradeoff_fine"))
