@@ -16,6 +16,7 @@ from ispher.study import pareto_front, parse_reference, parse_window
 from ispher.study.driver import run_study
 from ispher.study.reference import finest_member, measure
 from ispher.sweep import SweepError, expand, parse_vary, resolve_members
+from ispher.sweep.runner import LocalPool
 from ispher.sweep.table import read_sweep_csv
 
 # Coarse tank at rest (8 x 8 fluid particles at D0 = 0.05 m, ~35 steps to 0.05 s): about a second a member.
@@ -168,11 +169,12 @@ def tank_study(tmp_path_factory):
     case = write_case(root / "tank.yaml")
     out = root / "out"
     variations = [parse_vary("particles.spacing=0.05,0.04"), parse_vary("time.cfl=0.1,0.2")]
-    peak = run_study(case, variations, reference=f"bottom:peak={RHO_G_H}@0.04", out_dir=out, jobs=2,
-                     progress=False)
-    peak_rows = read_sweep_csv(out / "study.csv")
-    png = (out / "study.png").read_bytes()
-    finest = run_study(case, variations, reference="finest", out_dir=out, jobs=2, progress=False)
+    with LocalPool(2) as pool:  # one pool for both studies
+        peak = run_study(case, variations, reference=f"bottom:peak={RHO_G_H}@0.04", out_dir=out, backend=pool,
+                         progress=False)
+        peak_rows = read_sweep_csv(out / "study.csv")
+        png = (out / "study.png").read_bytes()
+        finest = run_study(case, variations, reference="finest", out_dir=out, backend=pool, progress=False)
     return out, peak, peak_rows, png, finest, read_sweep_csv(out / "study.csv")
 
 
