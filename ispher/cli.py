@@ -36,6 +36,10 @@ _jobs_option = click.option("--jobs", type=click.IntRange(min=1), default=None,
                             help="Worker processes (default: the number of cores).")
 _scheduler_option = click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
                                  help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+_keep_failed_option = click.option(
+    "--keep-failed", is_flag=True,
+    help="Do not run again members that a guard stopped (same case: they fail the same way); for re-measuring "
+         "a finished run. Crashed or interrupted members are always run again.")
 _set_option = click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE",
                            help="Override a case key, dotted (repeatable): --set ppe.alpha=0.3 --set time.end=0.5")
 
@@ -159,8 +163,9 @@ def _many_runs(kind: str, interrupted: str, run):
 @click.option("--metric", default=None, metavar="PROBE:max",
               help="What sweep.png plots against the first varied key (default: the first probe's max).")
 @_set_option
+@_keep_failed_option
 @click.option("--quiet", is_flag=True, help="No progress display.")
-def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, quiet):
+def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, keep_failed, quiet):
     """Run CASE_FILE for every combination of the --vary values; write DIR/sweep.csv and DIR/sweep.png.
 
     Members already complete in DIR (summary.json ok, same resolved case) are skipped, so a
@@ -174,7 +179,8 @@ def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, qu
                         "again to run only the rest.", lambda: run_sweep(
                             case_file, [parse_vary(v) for v in variations], out_dir=out_dir,
                             base_overrides=overrides, jobs=jobs, scheduler=scheduler, metric=metric,
-                            progress=not quiet, command="ispher " + " ".join(sys.argv[1:])))
+                            progress=not quiet, command="ispher " + " ".join(sys.argv[1:]),
+                            keep_failed=keep_failed))
     n = len(result.rows)
     click.echo(f"{n} members: {n - result.n_failed} ok ({result.n_skipped} already complete), "
                f"{result.n_failed} failed; {result.table_path}, {result.plot_path}")
@@ -256,8 +262,10 @@ def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, ou
               help="Study directory (default: out/<case stem>_study); one folder per member.")
 @_scheduler_option
 @_set_option
+@_keep_failed_option
 @click.option("--quiet", is_flag=True, help="No progress display.")
-def study(case_file, variations, reference, window, smooth, jobs, out_dir, scheduler, overrides, quiet):
+def study(case_file, variations, reference, window, smooth, jobs, out_dir, scheduler, overrides, keep_failed,
+          quiet):
     """Run CASE_FILE for every combination of the --vary values, measure each against --reference,
     and write DIR/study.csv and DIR/study.png (error against wall time, Pareto front marked).
 
@@ -273,7 +281,7 @@ def study(case_file, variations, reference, window, smooth, jobs, out_dir, sched
                         lambda: run_study(case_file, [parse_vary(v) for v in variations], reference=reference,
                                           window=window, smooth=smooth, out_dir=out_dir, base_overrides=overrides,
                                           jobs=jobs, scheduler=scheduler, progress=not quiet,
-                                          command="ispher " + " ".join(sys.argv[1:])))
+                                          command="ispher " + " ".join(sys.argv[1:]), keep_failed=keep_failed))
     smoothed = f" ({1000 * result.smooth:g} ms running mean)" if result.smooth else ""
     click.echo(f"{len(result.rows)} members ({result.n_failed} failed) against {result.reference.describe()}"
                f"{smoothed}; {result.table_path}, {result.plot_path}")

@@ -251,6 +251,19 @@ def test_cli_study_with_a_failing_member(tmp_path):
     assert "max_iter=1:" not in front and "max_iter=500:" in front
     assert "4 members (2 failed) against bottom peak 3924 at 0.04 s (2 ms running mean)" in r.stdout
     assert (out / "study.png").exists()
+    # re-measured without the mean: --keep-failed runs nothing again, the failed members included
+    stamps = {x["member"]: (out / x["member"] / "summary.json").stat().st_mtime_ns for x in rows}
+    again = subprocess.run([sys.executable, "-m", "ispher", "study", str(case), "--vary", "time.cfl=0.1,0.2",
+                            "--vary", "ppe.max_iter=500,1", "--reference", f"bottom:peak={RHO_G_H}@0.04",
+                            "--keep-failed", "--jobs", "1", "--out", str(out), "--quiet"],
+                           capture_output=True, text=True, timeout=300)
+    assert again.returncode == 1, again.stderr
+    assert {m: (out / m / "summary.json").stat().st_mtime_ns for m in stamps} == stamps
+    rows2 = read_sweep_csv(out / "study.csv")
+    assert [x["status"] for x in rows2] == [x["status"] for x in rows]
+    assert all(x["error"] == "" for x in rows2 if x["status"] == "failed")
+    for x, y in zip(ok, (x for x in rows2 if x["ppe.max_iter"] == "500")):  # raw peak >= its running mean
+        assert float(y["bottom_peak"]) >= float(x["bottom_peak"]) - 1e-9
 
 
 # --------------------------------------------------------------------------- smoothing

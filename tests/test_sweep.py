@@ -10,7 +10,7 @@ import pytest
 import yaml
 
 from conftest import tank_case
-from ispher.sweep import SweepError, Variation, expand, parse_spec, parse_vary
+from ispher.sweep import SweepError, Variation, expand, parse_spec, parse_vary, resolve_members
 from ispher.sweep.driver import run_sweep
 from ispher.sweep.runner import LocalPool, SweepProgress
 from ispher.sweep.table import metric_column, read_sweep_csv
@@ -258,3 +258,23 @@ def test_scheduler_without_distributed_is_a_clear_error(monkeypatch):
         make_backend(scheduler="tcp://127.0.0.1:8786")
     with pytest.raises(SweepError, match="expected a Dask scheduler address"):
         make_backend(scheduler="localhost:8786")
+
+
+@pytest.mark.parametrize("summary, kept", [
+    ({"status": "ok"}, True),
+    ({"status": "failed", "guard": "speed_limit", "reason": "speed_limit: ..."}, True),
+    ({"status": "failed", "guard": "interrupted", "reason": "interrupted by the user"}, False),
+    ({"status": "failed", "reason": "CaseError: ..."}, False),  # a crash: no guard
+])
+def test_keep_failed_skips_only_runs_a_guard_stopped(tmp_path, summary, kept):
+    from ispher.case import dump_case
+    from ispher.sweep.runner import completed_summary
+
+    case = write_case(tmp_path / "tank.yaml")
+    (member,) = resolve_members(case, expand([Variation("time.cfl", (0.1,))]))
+    folder = tmp_path / member.name
+    folder.mkdir()
+    (folder / "case.yaml").write_text(dump_case(member.case))
+    (folder / "summary.json").write_text(json.dumps(summary))
+    assert (completed_summary(member, folder, keep_failed=True) is not None) == kept
+    assert (completed_summary(member, folder) is not None) == (summary["status"] == "ok")

@@ -10,8 +10,8 @@ Three studies against the experiment's first peak at A (1576.9 Pa at 0.348 s):
 
 Each runs to ``--end`` (default 0.45 s: past the first impact) with no particle output,
 and is measured twice: on the raw probe series and after a ``--smooth`` running mean
-(2 ms; the second ``ispher study`` reuses every run). Members already complete are
-skipped (re-running continues a stopped study). The
+(2 ms; the second ``ispher study --keep-failed`` reuses every run, failed ones too).
+Members already complete are skipped (re-running continues a stopped study). The
 markdown (tables, Pareto fronts, failures with their guard messages, the PNGs copied to
 docs/img/) goes to ``--doc`` between the lines ``<!-- study:begin -->`` and
 ``<!-- study:end -->`` (tools/doc_sections.py); the hand-written text around them is kept.
@@ -35,11 +35,13 @@ CASE = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
 REFERENCE = "A:peak=1576.9@0.348"
 
 
-def run_study(out: Path, varies: list[str], sets: list[str], jobs: int, smooth: str | None) -> tuple[list[dict], str]:
+def run_study(out: Path, varies: list[str], sets: list[str], jobs: int, smooth: str | None,
+              keep_failed: bool = False) -> tuple[list[dict], str]:
     """One ``ispher study``; its study.csv rows and the command (as a user would type it)."""
     shown = out.relative_to(ROOT) if out.is_relative_to(ROOT) else out
     cmd = [sys.executable, "-m", "ispher", "study", str(CASE.relative_to(ROOT)), "--reference", REFERENCE,
-           *(["--smooth", smooth] if smooth else []), "--out", str(shown), "--jobs", str(jobs), "--quiet"]
+           *(["--smooth", smooth] if smooth else []), *(["--keep-failed"] if keep_failed else []),
+           "--out", str(shown), "--jobs", str(jobs), "--quiet"]
     cmd += [a for v in varies for a in ("--vary", v)] + [a for s in sets for a in ("--set", s)]
     env = {**os.environ, "PYTHONPATH": str(ROOT), "NUMBA_NUM_THREADS": "1"}
     print("$", " ".join(cmd[1:]), flush=True)
@@ -80,7 +82,7 @@ def section(title: str, out: Path, varies: list[str], sets: list[str], keys: lis
     """The study run raw and again (every member reused) with the running mean: one table, two plots."""
     raw, raw_cmd = run_study(out, varies, sets, args.jobs, None)
     shutil.copyfile(out / "study.png", ROOT / "docs" / "img" / f"{img}.png")
-    smooth, smooth_cmd = run_study(out, varies, sets, args.jobs, args.smooth)
+    smooth, smooth_cmd = run_study(out, varies, sets, args.jobs, args.smooth, keep_failed=True)
     shutil.copyfile(out / "study.png", ROOT / "docs" / "img" / f"{img}_smooth.png")
     width = f"{1000 * float(args.smooth):g} ms mean"
     text = [f"### {title}", "", "```bash", raw_cmd, smooth_cmd + "   # the same runs, measured after the mean", "```",

@@ -77,10 +77,11 @@ def _measure_member(ref: Reference, folder: Path, finest: str | None, finest_ser
 def run_study(case_file: str | Path, variations: Sequence[Variation], *, reference: str, out_dir: str | Path,
               window: str | None = None, smooth: str | None = None, base_overrides: Sequence[str] = (),
               jobs: int | None = None, scheduler: str | None = None, backend=None, progress: bool = True,
-              command: str | None = None) -> StudyResult:
+              command: str | None = None, keep_failed: bool = False) -> StudyResult:
     """Run the product of ``variations`` on ``case_file`` into ``out_dir`` and measure every member
     against ``reference`` (a REF string, :mod:`.reference`), within ``window`` (``t0:t1``), after a
-    running mean over ``smooth`` seconds when given.
+    running mean over ``smooth`` seconds when given. ``keep_failed``: members a guard stopped are not
+    run again (re-measuring a finished study with another reference, window or mean).
 
     Everything is validated before anything runs (:class:`SweepError` lists the problems):
     the members' cases, the reference (probe name, form, data file), the window, and for
@@ -101,7 +102,7 @@ def run_study(case_file: str | Path, variations: Sequence[Variation], *, referen
     out_dir = Path(out_dir)
     sweep = run_sweep(case_file, variations, out_dir=out_dir, base_overrides=base_overrides, jobs=jobs,
                       scheduler=scheduler, backend=backend, metric=f"{ref.probe}:max", progress=progress,
-                      command=command)
+                      command=command, keep_failed=keep_failed)
     ok = {name for name, o in sweep.outcomes.items() if o.status == "ok"}
     finest_series = _probe_series(out_dir / finest, ref.probe) if finest in ok else None
 

@@ -40,13 +40,14 @@ class SweepResult:
 def run_sweep(case_file: str | Path, variations: Sequence[Variation], *, out_dir: str | Path,
               base_overrides: Sequence[str] = (), jobs: int | None = None, scheduler: str | None = None,
               backend=None, metric: str | None = None, progress: bool = True, command: str | None = None,
-              ) -> SweepResult:
+              keep_failed: bool = False) -> SweepResult:
     """Run the Cartesian product of ``variations`` on ``case_file`` into ``out_dir/<member>``.
 
     Every member's case is validated before anything runs (:class:`SweepError` lists every
     problem); the metric is checked against the case's probes. Members already complete are
-    skipped. ``sweep.csv`` is rewritten after every member (atomically), ``sweep.png`` at
-    the end. ``backend`` (a LocalPool or DaskCluster) overrides ``jobs`` / ``scheduler``.
+    skipped (with ``keep_failed``, also those a guard stopped: see
+    :func:`~ispher.sweep.runner.completed_summary`). ``sweep.csv`` is rewritten after every
+    member (atomically), ``sweep.png`` at the end. ``backend`` (a LocalPool or DaskCluster) overrides ``jobs`` / ``scheduler``.
     """
     if not variations:
         raise SweepError(["give at least one --vary KEY=SPEC"])
@@ -70,7 +71,7 @@ def run_sweep(case_file: str | Path, variations: Sequence[Variation], *, out_dir
     write_table()
     show = SweepProgress(len(resolved), workers=backend.workers, enabled=progress)
     outcomes.update(run_members(resolved, out_dir, backend=backend, progress=show, command=command,
-                                on_done=write_table))
+                                on_done=write_table, keep_failed=keep_failed))
     rows = write_table()
     keys = [v.key for v in variations]
     plot_path = plot_metric(out_dir / SWEEP_PNG, rows, x_key=keys[0], metric=column, other_keys=keys[1:],

@@ -82,15 +82,23 @@ def run_member(case_text: str, out_dir: str, command: str | None = None) -> dict
         return summary
 
 
-def completed_summary(member: ResolvedMember, out_dir: Path) -> dict | None:
-    """The summary of a member already complete in ``out_dir`` (status ok, same resolved case), else None."""
+def completed_summary(member: ResolvedMember, out_dir: Path, *, keep_failed: bool = False) -> dict | None:
+    """The summary of a member already complete in ``out_dir`` (status ok, same resolved case), else None.
+
+    ``keep_failed``: a run that a guard stopped (``status: failed`` with a ``guard`` other than
+    ``interrupted``) also counts as complete: the solver is deterministic, so running the same case
+    again fails the same way (for re-measuring a finished sweep). A crash or an interrupted run
+    is always run again."""
     from ..case import CaseError, load_case
 
     try:
         summary = json.loads((out_dir / "summary.json").read_text())
     except (OSError, ValueError):
         return None
-    if not isinstance(summary, dict) or summary.get("status") != "ok":
+    if not isinstance(summary, dict):
+        return None
+    guard_stop = summary.get("status") == "failed" and summary.get("guard") not in (None, "interrupted")
+    if summary.get("status") != "ok" and not (keep_failed and guard_stop):
         return None
     try:
         done_case = load_case(out_dir / "case.yaml")
@@ -285,7 +293,7 @@ def make_backend(*, jobs: int | None = None, scheduler: str | None = None):
 
 def run_members(members: Sequence[ResolvedMember], out_dir: Path, *, backend, progress: SweepProgress | None = None,
                 command: str | None = None, on_done: Callable[[str, MemberOutcome], None] | None = None,
-                ) -> dict[str, MemberOutcome]:
+                keep_failed: bool = False) -> dict[str, MemberOutcome]:
     """Run every member not already complete under ``out_dir/<member name>``; outcomes by name.
 
     ``on_done(name, outcome)`` is called as each member finishes (skipped ones first), e.g.
@@ -295,9 +303,9 @@ def run_members(members: Sequence[ResolvedMember], out_dir: Path, *, backend, pr
     tasks: list[Task] = []
     for m in members:
         folder = out_dir / m.name
-        done = completed_summary(m, folder)
+        done = completed_summary(m, folder, keep_failed=keep_failed)
         if done is not None:
-            outcomes[m.name] = MemberOutcome("ok", None, done, skipped=True)
+            outcomes[m.name] = MemberOutcome(done["status"], done.get("reason"), done, skipped=True)
         else:
             tasks.append((m.name, m.case_text, str(folder)))
     if progress is not None:
