@@ -10,7 +10,8 @@ Three studies against the experiment's first peak at A (1576.9 Pa at 0.348 s):
 
 Each runs to ``--end`` (default 0.45 s: past the first impact) with no particle output,
 and is measured twice: on the raw probe series and after a ``--smooth`` running mean
-(2 ms; the second ``ispher study --keep-failed`` reuses every run, failed ones too).
+(2 ms; the second pass reuses every run; ``--keep-failed``: a member a guard stopped is not
+run again on a re-run of the tool).
 Members already complete are skipped (re-running continues a stopped study). The
 markdown (tables, Pareto fronts, failures with their guard messages, the PNGs copied to
 docs/img/) goes to ``--doc`` between the lines ``<!-- study:begin -->`` and
@@ -80,7 +81,7 @@ def _front(rows: list[dict], keys: list[str]) -> str:
 
 def section(title: str, out: Path, varies: list[str], sets: list[str], keys: list[str], args, img: str) -> str:
     """The study run raw and again (every member reused) with the running mean: one table, two plots."""
-    raw, raw_cmd = run_study(out, varies, sets, args.jobs, None)
+    raw, raw_cmd = run_study(out, varies, sets, args.jobs, None, keep_failed=True)
     shutil.copyfile(out / "study.png", ROOT / "docs" / "img" / f"{img}.png")
     smooth, smooth_cmd = run_study(out, varies, sets, args.jobs, args.smooth, keep_failed=True)
     shutil.copyfile(out / "study.png", ROOT / "docs" / "img" / f"{img}_smooth.png")
