@@ -32,6 +32,14 @@ def main():
     """ispher: incompressible SPH (mixed-source projection ISPH) for coastal wave impact."""
 
 
+_jobs_option = click.option("--jobs", type=click.IntRange(min=1), default=None,
+                            help="Worker processes (default: the number of cores).")
+_scheduler_option = click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                                 help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+_keep_failed_option = click.option(
+    "--keep-failed", is_flag=True,
+    help="Do not run again members that a guard stopped (same case: they fail the same way); for re-measuring "
+         "a finished run. Crashed or interrupted members are always run again.")
 _set_option = click.option("--set", "overrides", multiple=True, metavar="KEY=VALUE",
                            help="Override a case key, dotted (repeatable): --set ppe.alpha=0.3 --set time.end=0.5")
 
@@ -129,43 +137,50 @@ def check(case_file, overrides, schema):
                   f"\nppe.alpha = {case.ppe.alpha} ({case.ppe.alpha_source})"))
 
 
+def _many_runs(kind: str, interrupted: str, run):
+    """``run()`` of a sweep or study: exit 2 on bad input (a SweepError, nothing was run), 130 on Ctrl-C."""
+    from .sweep import SweepError
+
+    try:
+        return run()
+    except SweepError as err:
+        click.echo(f"ispher: invalid {kind}\n{err}", err=True)
+        sys.exit(EXIT_BAD_INPUT)
+    except KeyboardInterrupt:
+        click.echo(f"\nispher: {kind} interrupted; {interrupted}", err=True)
+        sys.exit(EXIT_INTERRUPTED)
+
+
 @main.command()
 @click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
 @click.option("--vary", "variations", multiple=True, required=True, metavar="KEY=SPEC",
               help="A case key and its values (repeatable; the sweep is the product): a comma list "
                    "--vary ppe.alpha=0,0.03,1 or a range start:stop:step (stop included) --vary ppe.alpha=0:1:0.05.")
-@click.option("--jobs", type=click.IntRange(min=1), default=None,
-              help="Worker processes (default: the number of cores).")
+@_jobs_option
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
               help="Sweep directory (default: out/<case stem>_sweep); one folder per member.")
-@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT",
-              help="Run the members on this Dask distributed scheduler (needs ispher[cluster]).")
+@_scheduler_option
 @click.option("--metric", default=None, metavar="PROBE:max",
               help="What sweep.png plots against the first varied key (default: the first probe's max).")
 @_set_option
+@_keep_failed_option
 @click.option("--quiet", is_flag=True, help="No progress display.")
-def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, quiet):
+def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, keep_failed, quiet):
     """Run CASE_FILE for every combination of the --vary values; write DIR/sweep.csv and DIR/sweep.png.
 
     Members already complete in DIR (summary.json ok, same resolved case) are skipped, so a
     stopped sweep continues where it was. Exit 1 if any member failed.
     """
-    from .sweep import SweepError, parse_vary
+    from .sweep import parse_vary
     from .sweep.driver import run_sweep
 
     out_dir = out_dir or Path("out") / f"{case_file.stem}_sweep"
-    try:
-        parsed = [parse_vary(v) for v in variations]
-        result = run_sweep(case_file, parsed, out_dir=out_dir, base_overrides=overrides, jobs=jobs,
-                           scheduler=scheduler, metric=metric, progress=not quiet,
-                           command="ispher " + " ".join(sys.argv[1:]))
-    except SweepError as err:
-        click.echo(f"ispher: invalid sweep\n{err}", err=True)
-        sys.exit(EXIT_BAD_INPUT)
-    except KeyboardInterrupt:
-        click.echo(f"\nispher: sweep interrupted; {out_dir}/sweep.csv lists the members finished so far. "
-                   "Run the same command again to run only the rest.", err=True)
-        sys.exit(EXIT_INTERRUPTED)
+    result = _many_runs("sweep", f"{out_dir}/sweep.csv lists the members finished so far. Run the same command "
+                        "again to run only the rest.", lambda: run_sweep(
+                            case_file, [parse_vary(v) for v in variations], out_dir=out_dir,
+                            base_overrides=overrides, jobs=jobs, scheduler=scheduler, metric=metric,
+                            progress=not quiet, command="ispher " + " ".join(sys.argv[1:]),
+                            keep_failed=keep_failed))
     n = len(result.rows)
     click.echo(f"{n} members: {n - result.n_failed} ok ({result.n_skipped} already complete), "
                f"{result.n_failed} failed; {result.table_path}, {result.plot_path}")
@@ -227,6 +242,58 @@ def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, ou
                f"{result.method}, {len(result.evaluations)} runs): {key} = {b.value:.6g}, metric {b.metric:.6g}, "
                f"error {b.error:+.6g} against {result.target.describe()}; table {result.table_path}")
     if not result.converged:
+        sys.exit(EXIT_FAILED)
+
+
+@main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--vary", "variations", multiple=True, required=True, metavar="KEY=SPEC",
+              help="A case key and its values, as for sweep (repeatable; the study is the product): "
+                   "--vary particles.spacing=0.01,0.008 --vary time.cfl=0.05,0.1,0.2.")
+@click.option("--reference", required=True, metavar="REF",
+              help="What each member is measured against: PROBE:peak=VALUE@TIME (A:peak=1576.9@0.348), "
+                   "PROBE:csv=PATH (series t, value; RMS) or finest / PROBE:finest (RMS against the member "
+                   "with the smallest value of every varied key).")
+@click.option("--window", default=None, metavar="T0:T1", help="Measure only inside this time window (s).")
+@click.option("--smooth", default=None, metavar="SECONDS",
+              help="Measure the members' series after a centred running mean over SECONDS (e.g. 0.002).")
+@_jobs_option
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Study directory (default: out/<case stem>_study); one folder per member.")
+@_scheduler_option
+@_set_option
+@_keep_failed_option
+@click.option("--quiet", is_flag=True, help="No progress display.")
+def study(case_file, variations, reference, window, smooth, jobs, out_dir, scheduler, overrides, keep_failed,
+          quiet):
+    """Run CASE_FILE for every combination of the --vary values, measure each against --reference,
+    and write DIR/study.csv and DIR/study.png (error against wall time, Pareto front marked).
+
+    The members run as a sweep (skip-complete; sweep.csv too). Exit 1 if any member failed
+    (the table and the plot are written all the same).
+    """
+    from .study.driver import run_study
+    from .study.report import member_label
+    from .sweep import parse_vary
+
+    out_dir = out_dir or Path("out") / f"{case_file.stem}_study"
+    result = _many_runs("study", f"run the same command again to run only the members not complete in {out_dir}.",
+                        lambda: run_study(case_file, [parse_vary(v) for v in variations], reference=reference,
+                                          window=window, smooth=smooth, out_dir=out_dir, base_overrides=overrides,
+                                          jobs=jobs, scheduler=scheduler, progress=not quiet,
+                                          command="ispher " + " ".join(sys.argv[1:]), keep_failed=keep_failed))
+    smoothed = f" ({1000 * result.smooth:g} ms running mean)" if result.smooth else ""
+    click.echo(f"{len(result.rows)} members ({result.n_failed} failed) against {result.reference.describe()}"
+               f"{smoothed}; {result.table_path}, {result.plot_path}")
+    click.echo("Pareto front (fastest first):")
+    for row in result.front:
+        click.echo(f"  {member_label(row, result.keys)}: {row['wall_time_s']:.3g} s wall, error {row['error']:.4g}")
+    for row in result.rows:
+        if row["status"] != "ok":
+            click.echo(f"  failed: {row['member']}: {row['reason']}", err=True)
+    if result.reference_failed:
+        click.echo(f"ispher: the reference member {result.reference_member} failed: no errors measured", err=True)
+    if result.n_failed:
         sys.exit(EXIT_FAILED)
 
 
