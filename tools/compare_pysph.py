@@ -97,7 +97,7 @@ def run_ispher(dx, tf, work: Path):
     cmd = [sys.executable, "-m", "ispher", "run", str(ROOT / "cases" / "dam_break_pysph_2d.yaml"), "--out", str(out),
            "--quiet", "--set", f"particles.spacing={dx}", "--set", f"time.end={tf}", "--set", "output.interval=0.02"]
     t0 = time.perf_counter()
-    subprocess.run(cmd, check=True)
+    subprocess.run(cmd, check=False)  # a failed run is reported (status, reason), not hidden
     wall = time.perf_counter() - t0
     s = json.loads((out / "summary.json").read_text())
     t, xmax = [], []
@@ -110,7 +110,7 @@ def run_ispher(dx, tf, work: Path):
     if np.isnan(t).any():  # frames at every output interval from t = 0
         t = list(np.arange(len(xmax)) * 0.02)
     return {"t": t, "x_max": xmax, "steps": s["n_steps"], "n_fluid": s["n_fluid"], "wall_s": wall,
-            "status": s["status"]}
+            "status": s["status"], "reason": s.get("reason"), "t_end": s["t_end"]}
 
 
 def front_error(run, ko_T, ko_Z, L=1.0, g=9.81):
@@ -140,6 +140,9 @@ def main():
     ko_T = next(r["ko_T"] for k, r in runs.items() if k != "ispher")
     ko_Z = next(r["ko_Z"] for k, r in runs.items() if k != "ispher")
     me = runs["ispher"]
+    if me["status"] != "ok":
+        print(f"ispher did not reach {args.tf} s: {me['reason']}")
+        print(f"(its wall time, steps and front below cover 0 to {me['t_end']:.3f} s only)")
     print(f"dam break 1 x 2 m column, 4 x 4 m tank, dx = {args.dx} m, to {args.tf} s; "
           f"numba threads {os.environ.get('NUMBA_NUM_THREADS', 'all')}, PySPH --openmp")
     print(f"{'code':14s} {'fluid':>6s} {'steps':>6s} {'wall s':>8s} {'ms/step':>8s} {'front RMS':>10s}")
