@@ -355,8 +355,15 @@ class Simulation:
         return dt
 
     def _next_dt(self, dt, v_max):
-        """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits."""
-        limit = min(self.cfl * self.case.particles.spacing / v_max if v_max > 0 else math.inf, self.dt_viscous)
+        """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits.
+
+        The viscous limit is ``0.1 D0^2 / (nu + nu_T)``, ``nu_T`` the largest SPS eddy viscosity
+        of the last step (0 without turbulence), as PHYSICS.md asks.
+        """
+        d0 = self.case.particles.spacing
+        nu_t = getattr(self.stepper, "nu_t_max", 0.0)
+        viscous = self.dt_viscous if nu_t <= 0.0 else 0.1 * d0 * d0 / (self.case.fluid.viscosity + nu_t)
+        limit = min(self.cfl * d0 / v_max if v_max > 0 else math.inf, viscous)
         nxt = 0.9 * dt if dt > limit else 1.1 * dt
         return min(nxt, self.dt_max)
 

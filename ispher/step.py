@@ -201,6 +201,7 @@ class ISPHStep:
         self.nu = case.fluid.viscosity
         self.viscous = case.physics.viscosity == "laminar" and self.nu > 0.0
         self.turbulence = case.physics.turbulence  # SPS (thesis 3.7); None: off
+        self.nu_t_max = 0.0  # largest eddy viscosity of the last step (the run's viscous dt limit)
         self.no_slip = bool(case.boundaries.no_slip)
         self.alpha = float(case.ppe.alpha)
         self.compression_only = case.ppe.density_source == "compression"
@@ -304,8 +305,9 @@ class ISPHStep:
                                          self.nu, self.eta2, self.no_slip)
         if self.turbulence:
             sps = self.turbulence
-            acc += sps_acceleration(x, u, self.volume0, nf, nc, offsets, indices, h, norm, sps.cs, sps.ci,
-                                    sps.mixing_length_ratio * self.scene.spacing)
+            acc_sps, self.nu_t_max = sps_acceleration(x, u, self.volume0, nf, nc, offsets, indices, h, norm, sps.cs,
+                                                      sps.ci, sps.mixing_length_ratio * self.scene.spacing)
+            acc += acc_sps
         u_star = u.copy()
         u_star[:nf] += acc * dt
         x_star = x.copy()

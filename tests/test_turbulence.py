@@ -35,7 +35,7 @@ def strain_and_nu(x, u, volume, offsets, indices):
 
 
 def accel(x, u, volume, offsets, indices, ci=0.0):
-    return sps_acceleration(x, u, volume, len(x), len(x), offsets, indices, H, kernel_norm(H), CS, ci, D0)
+    return sps_acceleration(x, u, volume, len(x), len(x), offsets, indices, H, kernel_norm(H), CS, ci, D0)[0]
 
 
 @pytest.mark.parametrize("name, field", [
@@ -120,3 +120,15 @@ def test_bad_turbulence_input_is_named(make_tank):
         make_tank(physics={"turbulence": {"model": "k-epsilon"}})
     with pytest.raises(CaseError, match=r"physics.turbulence.cs = -0.1: must be > 0"):
         make_tank(physics={"turbulence": {"cs": -0.1}})
+
+
+def test_eddy_viscosity_enters_the_viscous_time_step_limit(make_tank):
+    """PHYSICS.md: dt <= 0.1 D0^2 / (nu + nu_T); a large nu_T of the last step shrinks the next dt."""
+    from ispher.simulation import Simulation
+
+    case = make_tank(d0=0.02, physics={"turbulence": {"model": "sps"}})
+    sim = Simulation(case, progress=False)
+    dt = 1e-3
+    assert sim._next_dt(dt, 1e-6) == pytest.approx(min(1.1 * dt, sim.dt_max))
+    sim.stepper.nu_t_max = 0.1 * 0.02 ** 2 / 1e-4  # viscous limit 1e-4 s, far below dt
+    assert sim._next_dt(dt, 1e-6) == pytest.approx(0.9 * dt)

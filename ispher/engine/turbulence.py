@@ -133,7 +133,8 @@ def sps_acceleration(x, u, volume, n_fluid, n_centre, offsets, indices, h, norm,
 
     ``tau_ij / rho = 2 nu_T S_ij - (2/3) k delta_ij``, ``nu_T = (cs X)^2 |S|``,
     ``k = ci X^2 |S|^2``, ``X = mixing_length``. See the module docstring for the
-    discretisation. Returns an (n_fluid, 2) array.
+    discretisation. Returns the (n_fluid, 2) acceleration and the largest ``nu_T`` of the fluid
+    particles (for the viscous time-step limit, thesis 3.18 with ``nu + nu_T``).
     """
     factors = corrected_kernel_factors(x, volume, n_centre, offsets, indices, h, norm)
     cs_x2 = (cs * mixing_length) ** 2
@@ -144,4 +145,7 @@ def sps_acceleration(x, u, volume, n_fluid, n_centre, offsets, indices, h, norm,
     stress[:, 0] = 2.0 * nu_t * strain[:, 0] - iso
     stress[:, 1] = 2.0 * nu_t * strain[:, 1] - iso
     stress[:, 2] = 2.0 * nu_t * strain[:, 2]
-    return sps_stress_divergence(x, volume, factors, stress, n_fluid, n_centre, offsets, indices, h, norm)
+    nu_t_max = 0.0
+    for a in range(n_fluid):
+        nu_t_max = max(nu_t_max, nu_t[a])
+    return sps_stress_divergence(x, volume, factors, stress, n_fluid, n_centre, offsets, indices, h, norm), nu_t_max
