@@ -17,7 +17,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
-from validate_dam_break import peak, running_mean  # noqa: E402
+from _refdata import peak, running_mean  # noqa: E402  (tools/ is on the path)
 
 
 def main():
