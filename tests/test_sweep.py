@@ -187,8 +187,10 @@ def test_a_member_that_raises_is_recorded_failed(tmp_path):
     assert json.loads((tmp_path / "m" / "summary.json").read_text())["status"] == "failed"
 
 
-def test_progress_counts_done_running_failed():
+def test_progress_counts_done_running_failed(monkeypatch):
     from ispher.sweep.runner import MemberOutcome
+
+    monkeypatch.delenv("CI", raising=False)  # under CI the non-terminal progress is off by design
 
     stream = io.StringIO()
     p = SweepProgress(3, workers=2, enabled=True, stream=stream)
