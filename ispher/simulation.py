@@ -180,8 +180,15 @@ class Simulation:
 
     def point_data(self):
         P = self.particles
-        return {"pressure": P.p, "velocity": P.u, "density": P.rho, "kind": P.kind.astype(np.int32),
+        data = {"pressure": P.p, "velocity": P.u, "density": P.rho, "kind": P.kind.astype(np.int32),
                 "free_surface": P.free_surface.astype(np.int32), "id": P.id, **self.error_fields()}
+        porous = self.stepper.porous
+        if porous is not None:  # porosity n of where each particle is (dummies: their wall particle's)
+            n_centre = porous.state(P.x, P.u, P.n_fluid, P.n_centre, 0.0)[0]
+            data["porosity"] = np.concatenate([n_centre, n_centre[P.wall_of[P.n_centre - P.n_fluid:]]])
+            data["interface_zone"] = np.concatenate([porous.interface_zone(P.x, P.n_centre),
+                                                     np.zeros(P.n - P.n_centre, bool)]).astype(np.int32)
+        return data
 
     def error_fields(self):
         """Where the errors of E_den and E_div sit (thesis 5.5.2): per particle

@@ -75,6 +75,8 @@ from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
 from .engine.turbulence import sps_acceleration
 from .guards import SimulationFailed, StateGuard
+from .porous.interface import interface_average
+from .porous.media import runtime_porous
 from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
 from .ppe.solver import PPESolver
 from .waves import runtime_waves
@@ -242,6 +244,8 @@ class ISPHStep:
         self.last_system = None
         # waves (issue 4): paddle motion, accelerating-wall dummies, absorbing zones; None without them
         self.waves = runtime_waves(case, particles, scene)
+        # porous zones (issue 5, thesis chapter 6): porosity, implicit drag, interface zone; None without
+        self.porous = runtime_porous(case, scene)
 
     # -- neighbour list ---------------------------------------------------
     def _list_for(self, x):
@@ -299,7 +303,14 @@ class ISPHStep:
         # 1. prediction at r^t
         offsets, indices = self._list_for(x)
         t0 = time.perf_counter()
-        acc = np.broadcast_to(self.g, (nf, 2)).copy()
+        porous = self.porous
+        if porous is not None:
+            # porosity n, drag rate D and PPE coefficient c = n / (1 + dt D) at r^t (thesis 6.4, 6.7)
+            porosity, drag, coef = porous.state(x, u, nf, nc, dt)
+            acc = porosity[:nf, None] * self.g
+        else:
+            coef = None
+            acc = np.broadcast_to(self.g, (nf, 2)).copy()
         if self.viscous:
             acc += ops.laminar_viscosity(x, u, P.rho, P.mass, nf, nc, offsets, indices, h, norm,
                                          self.nu, self.eta2, self.no_slip)
@@ -310,6 +321,8 @@ class ISPHStep:
             acc += acc_sps
         u_star = u.copy()
         u_star[:nf] += acc * dt
+        if porous is not None:  # Darcy-Forchheimer drag, implicit: u* = (u + dt a) / (1 + dt D)
+            u_star[:nf] /= (1.0 + dt * drag)[:, None]
         x_star = x.copy()
         x_star[:nf] += u_star[:nf] * dt
         t0 = self.timer.add("operators", t0)
@@ -325,6 +338,8 @@ class ISPHStep:
         surface = rho_star < self.beta * rho0
         surface[:nf] |= div_r[:nf] < self.div_r_min
         sf = self._surface_model(x_star, offsets, indices, surface)
+        if coef is not None:
+            sf["extra_diag"] *= coef  # the ghost terms of row a belong to div(c grad P): c_a
         skip = sf["skip"]
         if skip.any():
             div_u = ops.velocity_divergence_wet(x_star, u_star, rho_star, P.mass, skip, nc, offsets, indices, h, norm)
@@ -335,14 +350,14 @@ class ISPHStep:
         s_rho = (rho0 - rho_star) / (rho0 * dt * dt)
         if self.WELL_BALANCED:
             # gravity's share of each source term replaced by the discrete hydrostatic balance
-            bal_div, hyd, off = self._balance(x_star, rho_star, offsets, indices, sf)
+            bal_div, hyd, off = self._balance(x_star, rho_star, offsets, indices, sf, coef)
             s_div -= bal_div
             if self.alpha > 0.0:
                 # rho* includes the free fall g dt^2 of this step
                 x_fall = x.copy()
                 x_fall[:nf] += u[:nf] * dt
                 rho_now = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
-                x_fall[:nf] += self.g * dt * dt
+                x_fall[:nf] += (self.g if coef is None else coef[:nf, None] * self.g) * dt * dt
                 rho_fall = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
                 fall = (rho_now - rho_fall) / (rho0 * dt * dt)
                 fall[off] = 0.0
@@ -364,7 +379,8 @@ class ISPHStep:
             rhs = np.where(active, -self.volume0[:nc] * source, 0.0)
             indptr, cols, vals, anchor = assemble_ppe_matrix(
                 x=x_star, volume=self.volume0, n_centre=nc, offsets=offsets, indices=indices, row_of=row_of,
-                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip, full=True)
+                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip, full=True,
+                coef=coef)
             pinned = unanchored_rows(indptr, cols, anchor)
             if pinned.size:
                 pin_rows(indptr, cols, vals, rhs, pinned)
@@ -391,11 +407,19 @@ class ISPHStep:
                 "Try a smaller time.cfl, a larger ppe.max_iter, or another ppe.preconditioner.")
         p_new = np.zeros(n)
         p_new[:nc] = np.where(active, res.p, 0.0)
+        if porous is not None and porous.averaging is not None:
+            # interface zone: kernel average over interface-zone neighbours only (thesis 6.4)
+            zone = porous.interface_zone(x_star, nc) & ~skip[:nc]
+            if zone.any():
+                p_new[:nc] = interface_average(x_star, p_new, self.volume0, zone, ~active, nc, offsets, indices,
+                                               h, norm, porous.averaging)
         self._dummy_pressure(p_new, x)
 
         # 4. correction at r*, 5. move
         grad = self._gradient(x_star, p_new, offsets, indices, sf)
         u_new = u_star
+        if porous is not None:
+            grad *= coef[:nf, None]  # -(n / rho) grad P with the implicit drag: c = n / (1 + dt D)
         u_new[:nf] -= grad * dt
         if self.waves is not None:
             self.waves.after_correction(x_star, u_new, dt)  # absorbing zones
@@ -503,7 +527,7 @@ class ISPHStep:
         out["d"] = d
         return out
 
-    def _balance(self, x, rho_star, offsets, indices, sf):
+    def _balance(self, x, rho_star, offsets, indices, sf, coef=None):
         """Hydrostatic balance of the PPE source, per centre (1/s^2).
 
         At rest ``u* = g dt`` and the source is the divergence ``D(g)`` of the wall jump; the
@@ -515,14 +539,16 @@ class ISPHStep:
         ``source - bal`` has ``P_g`` as its solution at rest: gravity's share of the source is
         replaced by its discrete hydrostatic pressure; and the rows left alone (Dirichlet, dry,
         and under a Dirichlet surface the truncated rows, where no consistent balance exists).
+        In porous zones (``coef``, c = n / (1 + dt D)) gravity's share of u* is ``c g dt`` and the
+        operator is ``div(c grad P)``: both carry c, and hydrostatic pressure stays the solution.
         """
         P = self.P
         nf, nc = P.n_fluid, P.n_centre
         pg = self.rho0 * (x[:nc] @ self.g)
         lap = pair_laplacian(x, pg, self.volume0, sf["skip"], nc, offsets, indices, self.h, self.norm,
-                             self.eta2, self.rho0)
+                             self.eta2, self.rho0, coef)
         ug = np.zeros((P.n, 2))
-        ug[:nf] = self.g
+        ug[:nf] = self.g if coef is None else coef[:nf, None] * self.g
         dg = ops.velocity_divergence_wet(x, ug, rho_star, P.mass, sf["skip"], nc, offsets, indices, self.h, self.norm)
         off = sf["dirichlet"] | sf["skip"][:nc]
         if self.FREE_SURFACE == "ghost":

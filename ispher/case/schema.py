@@ -30,7 +30,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
     "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Guards", "Probe",
-    "Waves", "Solitary", "Absorbing", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS", "Structure",
+    "Waves", "Solitary", "Porous", "PorousZone", "PorousInterface", "Absorbing", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS", "Structure",
     "structure_points",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
@@ -549,6 +549,105 @@ class Waves(_Model):
     absorbing: tuple[Absorbing, ...] = _field((), "Absorbing zones (at most one per side).")
 
 
+class PorousZone(_Model):
+    """A porous region (rubble, gravel) where the momentum equation gains the Darcy and
+    Forchheimer drag of thesis eq. 6.4; give either ``d50`` (K_p and C_f then follow from
+    McDougal et al. 1993 and Arbhabhirama & Dinoy 1973) or ``permeability`` and ``cf``."""
+
+    name: str = _field(..., "Name of the zone (for logs and the resolved case).", min_length=1)
+    polygon: tuple[Vec2, ...] = _field(
+        ..., "Corners [[x, y], ...] of the zone's outline, in order (closed automatically).",
+        unit="m", min_length=3)
+    porosity: Annotated[float, Field(gt=0.0, lt=1.0), BeforeValidator(_not_bool_number)] = _field(
+        ..., "Porosity n (void fraction) of the medium.", allowed="> 0 and < 1")
+    d50: PositiveReal | None = _field(
+        None, "Median grain (stone) diameter; with the porosity it gives K_p and C_f when "
+        "those are not given.", unit="m")
+    permeability: PositiveReal | None = _field(
+        None, "Intrinsic permeability K_p; default from d50 by McDougal et al. (1993).", unit="m2")
+    cf: PositiveReal | None = _field(
+        None, "Nonlinear (Forchheimer) resistance coefficient C_f; default from d50 by "
+        "Arbhabhirama & Dinoy (1973).")
+    properties_source: str = _field(
+        "given", "Where K_p and C_f came from. Written by ispher into the resolved case; a value "
+        "given is replaced.")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _derive_properties(cls, data: Any) -> Any:
+        """Missing K_p / C_f from d50 and n (thesis 6.2.3), recorded in ``properties_source``."""
+        if not isinstance(data, dict):
+            return data
+        from ..porous.properties import arbhabhirama_dinoy_cf, mcdougal_permeability
+
+        data = dict(data)
+        n, d50 = data.get("porosity"), data.get("d50")
+        numbers = all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in (n, d50))
+        if not (numbers and d50 > 0 and 0 < n < 1):
+            if d50 is None and (data.get("permeability") is None or data.get("cf") is None):
+                raise ValueError("give d50 (grain size, m), or both permeability (K_p, m2) and cf (C_f)")
+            data["properties_source"] = "given"
+            return data
+        source = str(data.get("properties_source", ""))
+        derived = []
+        kp = mcdougal_permeability(float(d50), float(n))
+        if data.get("permeability") is None or (source.startswith("d50") and "K_p" in source
+                                                and abs(data["permeability"] - kp) <= 1e-9 * kp):
+            data["permeability"] = kp
+            derived.append("K_p (McDougal et al. 1993)")
+        cf = arbhabhirama_dinoy_cf(float(d50), float(n), float(data["permeability"]))
+        if data.get("cf") is None or (source.startswith("d50") and "C_f" in source
+                                      and abs(data["cf"] - cf) <= 1e-9 * cf):
+            data["cf"] = cf
+            derived.append("C_f (Arbhabhirama & Dinoy 1973)")
+        data["properties_source"] = ("d50 and porosity: " + ", ".join(derived)) if derived else "given"
+        return data
+
+    @field_validator("polygon")
+    @classmethod
+    def _has_area(cls, v):
+        pts = np.asarray(v, float)
+        area = 0.5 * np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1])
+        if abs(area) <= 0.0:
+            raise ValueError("the polygon encloses no area (its corners are collinear or repeated)")
+        return v
+
+
+class PorousInterface(_Model):
+    """The interface treatment of thesis 6.4: a zone centred on each porous boundary where,
+    after the PPE solve, a particle's pressure becomes the kernel average of its
+    interface-zone neighbours' pressures."""
+
+    averaging: Literal["kernel", "linear", "off"] = _field(
+        "linear", "Pressure average over the interface zone after the PPE (thesis 6.4): 'kernel' is "
+        "the thesis's kernel (Shepard) average, 'linear' its first-order form that keeps a "
+        "hydrostatic pressure (a departure, see docs/porous.md), 'off' none (to measure the effect).")
+    width: PositiveReal = _field(4.0, "Total width of the interface zone, in D0, centred on the "
+                                 "porous boundary (thesis: 4 D0, 2 D0 on each side).")
+
+
+class Porous(_Model):
+    """Porous structures (thesis chapter 6): one momentum equation for fluid and porous
+    regions in the apparent (discharge) velocity; the drag vanishes where n = 1."""
+
+    zones: tuple[PorousZone, ...] = _field(..., "The porous zones (they must not overlap).", min_length=1)
+    interface: PorousInterface = _field(default_factory=PorousInterface, doc=PorousInterface.__doc__ or "")
+
+    @model_validator(mode="after")
+    def _no_overlap(self) -> "Porous":
+        from ..porous.zones import polygons_overlap
+
+        names = [z.name for z in self.zones]
+        dup = sorted({x for x in names if names.count(x) > 1})
+        if dup:
+            raise ValueError(f"zone names must be unique; repeated: {dup}")
+        for i, a in enumerate(self.zones):
+            for b in self.zones[i + 1:]:
+                if polygons_overlap(np.asarray(a.polygon, float), np.asarray(b.polygon, float)):
+                    raise ValueError(f"zones {a.name!r} and {b.name!r} overlap; a point has one porosity")
+        return self
+
+
 class Case(_Model):
     """A complete ispher case: every setting of one run. SI units throughout."""
 
@@ -566,6 +665,8 @@ class Case(_Model):
     output: Output = _field(default_factory=Output, doc=Output.__doc__ or "")
     guards: Guards = _field(default_factory=Guards, doc=Guards.__doc__ or "")
     probes: tuple[Probe, ...] = _field((), "Sensors sampled during the run.")
+    porous: Porous | None = _field(None, "Porous structures (thesis chapter 6); null for none "
+                                   "(then they cost nothing).")
     waves: Waves | None = _field(None, "Wave makers and absorbing zones; null for none. "
                                  + (Waves.__doc__ or ""))
     provenance: dict[str, Any] | None = _field(

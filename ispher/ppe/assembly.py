@@ -21,6 +21,11 @@ contribution ``sum_g k_ag (P_a - P_g) = P_a sum_g k_ag s_g / d_a`` is diagonal (
 :meth:`ispher.step.ISPHStep._surface_model`). A positive diagonal keeps M symmetric and
 an M-matrix and anchors the row like a Dirichlet neighbour.
 
+``coef[a] > 0`` (per centre; empty: all 1) is a variable coefficient of the operator,
+``div(c grad P / rho0)``: each pair coefficient is scaled by the harmonic mean
+``2 c_a c_b / (c_a + c_b)`` (Cleary & Monaghan 1999, heat conduction across a material
+jump), which keeps M symmetric. The porous step uses it (``ispher.porous.media``).
+
 M is symmetric and positive definite on every connected component that touches a
 Dirichlet particle or a ghost; components that do not (a closed box) are pinned by
 :func:`pin_rows` on the representatives :func:`unanchored_rows` returns.
@@ -41,6 +46,16 @@ def pair_coefficient(x, volume, a, b, h, norm, eta2, rho0):
         return 0.0
     r = np.sqrt(r2)
     return -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
+
+
+@jit
+def scaled_pair(kab, coef, a, b):
+    """``k_ab`` times the harmonic mean of ``coef[a]``, ``coef[b]`` (unchanged when ``coef`` is empty)."""
+    if coef.shape[0] == 0:
+        return kab
+    ca = coef[a]
+    cb = coef[b]
+    return kab * 2.0 * ca * cb / (ca + cb)
 
 
 @jit_parallel
@@ -71,7 +86,8 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip, full):
 
 
 @jit_parallel
-def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip, full):
+def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip, full,
+               coef):
     nnz = indptr[indptr.shape[0] - 1]
     cols = np.empty(nnz, np.int32)
     vals = np.empty(nnz)
@@ -95,6 +111,7 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
             kab = pair_coefficient(x, volume, a, b, h, norm, eta2, rho0)
             if kab == 0.0:
                 continue
+            kab = scaled_pair(kab, coef, a, b)
             diag += kab
             rb = row_of[b]
             if rb >= 0:
@@ -125,13 +142,14 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
 
 
 def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, extra_diag=None,
-                        skip=None, full=False):
+                        skip=None, full=False, coef=None):
     """CSR arrays ``(indptr, cols, vals)`` of M and the Dirichlet weight of each row.
 
     ``row_of[a]`` is the unknown index of centre ``a`` (rows numbered in centre
     order), or -1 for a Dirichlet (free-surface) particle. ``extra_diag`` (per centre,
     default 0): free-surface ghost weight added to the diagonal; ``skip`` (per particle,
-    default none): neighbours left out of the Laplacian.
+    default none): neighbours left out of the Laplacian; ``coef`` (per centre, default
+    none): the variable coefficient (see the module docstring).
 
     ``full=True``: one row per centre whatever its role (``row_of[a]`` must then be ``a``
     or -1); the rows of Dirichlet and skipped centres are identity rows (with a zero
@@ -147,16 +165,26 @@ def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, nor
     indptr = np.zeros(counts.shape[0] + 1, np.int64)
     np.cumsum(counts, out=indptr[1:])
     cols, vals, anchor = _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr,
-                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip, full)
+                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip, full,
+                                    _coef(coef))
     return indptr, cols, vals, anchor
 
 
+def _coef(coef):
+    return np.zeros(0) if coef is None else np.ascontiguousarray(coef, dtype=np.float64)
+
+
+def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2, rho0, coef=None):
+    """``sum_b k_ab (f_a - f_b)`` over the pairs M is built from (see :func:`_pair_laplacian`)."""
+    return _pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2, rho0, _coef(coef))
+
+
 @jit_parallel
-def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2, rho0):
+def _pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2, rho0, coef):
     """``sum_b k_ab (f_a - f_b)`` over the pairs M is built from (centres, no dummies, none skipped).
 
     The row sums of M applied to a field given on every centre, without Dirichlet or
-    ghost terms (used for the hydrostatic balance of the PPE source).
+    ghost terms (used for the hydrostatic balance of the PPE source); ``coef`` as in M.
     """
     out = np.zeros(n_centre)
     for a in prange(n_centre):
@@ -167,7 +195,7 @@ def pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta2
             b = indices[j]
             if b >= n_centre or skip[b]:
                 continue
-            acc += pair_coefficient(x, volume, a, b, h, norm, eta2, rho0) * (f[a] - f[b])
+            acc += scaled_pair(pair_coefficient(x, volume, a, b, h, norm, eta2, rho0), coef, a, b) * (f[a] - f[b])
         out[a] = acc
     return out
 

@@ -1,0 +1,1 @@
+"""Porous structures (thesis chapter 6): properties, zones, the interface treatment."""

@@ -1,0 +1,94 @@
+"""The porous media of a run: porosity and drag of each particle, and the interface zone.
+
+One momentum equation for fluid and porous regions in the apparent (discharge) velocity
+(thesis eq. 6.4, 6.7; PHYSICS.md "Porous media"):
+
+    du/dt = -(n/rho) grad P + n g + nu lap(u) - (nu n / K_p) u - (C_f n^2 / sqrt(K_p)) |u| u,
+
+with n = 1 (no drag) outside the zones. The step (``ispher.step``) treats the drag
+implicitly: with the drag rate ``D = nu n / K_p + C_f n^2 |u^t| / sqrt(K_p)`` (|u| lagged)
+
+    (1 + dt D) u^{t+1} = u^t + dt (n g + nu lap u) - dt (n / rho) grad P^{t+1},
+
+so ``u* = (u^t + dt (n g + nu lap u)) / (1 + dt D)`` and ``u^{t+1} = u* - dt c grad P / rho``
+with ``c = n / (1 + dt D)``. Requiring ``div u^{t+1} = 0`` (or rho^{t+1} = rho0) gives the PPE
+``div(c grad P / rho) = source``: the Shao-Lo Laplacian with the pair coefficient scaled by the
+harmonic mean of c_a and c_b (Cleary & Monaghan 1999 for a discontinuous coefficient), which
+keeps the matrix symmetric. A steady flow of this scheme satisfies the Darcy-Forchheimer
+balance of (6.4) exactly, whatever dt (``docs/porous.md`` has the derivation).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .interface import LINEAR, SHEPARD
+from .zones import distance_to_segments, interface_segments, points_in_polygon
+
+
+class PorousMedia:
+    """Porosity, permeability and C_f per particle from the case's zones (``porous.zones``)."""
+
+    def __init__(self, porous, scene, viscosity: float):
+        self.zones = porous.zones
+        self.polygons = [np.asarray(z.polygon, float) for z in porous.zones]
+        self.n = np.array([z.porosity for z in porous.zones])
+        self.kp = np.array([z.permeability for z in porous.zones])
+        self.cf = np.array([z.cf for z in porous.zones])
+        self.nu = float(viscosity)
+        self.spacing = scene.spacing
+        #: interface average: None (off), SHEPARD (thesis 6.4) or LINEAR (ispher.porous.interface)
+        self.averaging = {"off": None, "kernel": SHEPARD, "linear": LINEAR}[porous.interface.averaging]
+        self.half_width = 0.5 * porous.interface.width * scene.spacing
+        walls = [np.asarray(pts, float) for _, pts in scene.polylines]
+        segs = [interface_segments(poly, walls, scene.spacing) for poly in self.polygons]
+        self.seg_a = np.concatenate([s[0] for s in segs])
+        self.seg_b = np.concatenate([s[1] for s in segs])
+        self._fixed_zone = None  # zone index of the boundary particles (they do not move)
+
+    def zone_index(self, x: np.ndarray, *, on_edge: float = 0.0) -> np.ndarray:
+        """Index of the zone holding each point, -1 outside all. ``on_edge > 0`` also counts the
+        points within that distance of a zone's outline as inside (wall particles on it)."""
+        idx = np.full(len(x), -1, np.int64)
+        for k, poly in enumerate(self.polygons):
+            inside = points_in_polygon(x, poly)
+            if on_edge > 0.0:
+                a = poly
+                inside |= distance_to_segments(x, a, np.roll(a, -1, axis=0)) <= on_edge
+            idx[inside & (idx < 0)] = k
+        return idx
+
+    def state(self, x: np.ndarray, u: np.ndarray, n_fluid: int, n_centre: int, dt: float):
+        """Porosity ``n`` (length n_centre), drag rate ``D`` (1/s, fluid rows) and PPE
+        coefficient ``c = n / (1 + dt D)`` (length n_centre; walls: their porosity) at ``x``, ``u``.
+
+        Fluid particles take the porosity of where they are now; wall particles on a zone's
+        outline count as inside it (a floor under a porous bed is porous to the PPE)."""
+        if self._fixed_zone is None:
+            self._fixed_zone = self.zone_index(x[n_fluid:n_centre], on_edge=1e-6 * self.spacing)
+        zone = np.concatenate([self.zone_index(x[:n_fluid]), self._fixed_zone])
+        inside = zone >= 0
+        zi = zone[inside]
+        n = np.ones(n_centre)
+        n[inside] = self.n[zi]
+        drag = np.zeros(n_fluid)
+        fin = inside[:n_fluid]
+        zf = zone[:n_fluid][fin]
+        speed = np.sqrt(np.einsum("ij,ij->i", u[:n_fluid][fin], u[:n_fluid][fin]))
+        nz = self.n[zf]
+        drag[fin] = self.nu * nz / self.kp[zf] + self.cf[zf] * nz * nz / np.sqrt(self.kp[zf]) * speed
+        c = n.copy()
+        c[:n_fluid] = n[:n_fluid] / (1.0 + dt * drag)
+        return n, drag, c
+
+    def interface_zone(self, x: np.ndarray, n_centre: int) -> np.ndarray:
+        """Centres within half the interface width of a porous-fluid interface line (thesis 6.4)."""
+        if not len(self.seg_a):
+            return np.zeros(n_centre, bool)
+        return distance_to_segments(x[:n_centre], self.seg_a, self.seg_b) < self.half_width
+
+
+def runtime_porous(case, scene) -> PorousMedia | None:
+    """The porous media of a case, or None without ``porous`` (then nothing porous runs)."""
+    if case.porous is None:
+        return None
+    return PorousMedia(case.porous, scene, case.fluid.viscosity)

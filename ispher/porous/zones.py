@@ -1,0 +1,88 @@
+"""Where the porous media are: porosity of a point, and the porous-fluid interface lines.
+
+Pure geometry on the case's polygons (no SPH): the crossing-number point-in-polygon test,
+segment distances, and the interface lines of thesis 6.4 (a zone's edges minus the parts
+that lie on a wall, where there is no fluid on the other side).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+
+def points_in_polygon(x: np.ndarray, polygon: np.ndarray) -> np.ndarray:
+    """Crossing-number test: True for the rows of ``x`` (n, 2) inside ``polygon`` (m, 2)."""
+    x = np.asarray(x, float)
+    px, py = x[:, 0], x[:, 1]
+    inside = np.zeros(len(x), bool)
+    xa, ya = polygon[:, 0], polygon[:, 1]
+    xb, yb = np.roll(xa, -1), np.roll(ya, -1)
+    for x1, y1, x2, y2 in zip(xa, ya, xb, yb):
+        if y1 == y2:
+            continue
+        straddle = (y1 > py) != (y2 > py)
+        xc = x1 + (py - y1) * (x2 - x1) / (y2 - y1)
+        inside ^= straddle & (px < xc)
+    return inside
+
+
+def distance_to_segments(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of each row of ``x`` (n, 2) to the nearest of the segments a[k]-b[k] (inf: none)."""
+    x = np.asarray(x, float)
+    best = np.full(len(x), np.inf)
+    for p, q in zip(a, b):
+        d = q - p
+        L2 = float(d @ d)
+        t = np.clip(((x - p) @ d) / L2, 0.0, 1.0) if L2 > 0.0 else np.zeros(len(x))
+        foot = p + t[:, None] * d
+        np.minimum(best, np.hypot(x[:, 0] - foot[:, 0], x[:, 1] - foot[:, 1]), out=best)
+    return best
+
+
+def polygon_edges(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    return polygon, np.roll(polygon, -1, axis=0)
+
+
+def polygons_overlap(p: np.ndarray, q: np.ndarray) -> bool:
+    """True when two polygons share interior area (a vertex or an edge midpoint of one strictly
+    inside the other, or an edge crossing); touching along an edge is not overlap."""
+    def probes(poly):
+        a, b = polygon_edges(poly)
+        mid = 0.5 * (a + b)
+        centroid = poly.mean(axis=0)
+        # points just inside each corner and each edge midpoint
+        return np.concatenate([a + 1e-6 * (centroid - a), mid + 1e-6 * (centroid - mid), centroid[None]])
+    return bool(points_in_polygon(probes(p), q).any() or points_in_polygon(probes(q), p).any())
+
+
+def interface_segments(polygon: np.ndarray, walls: list[np.ndarray], spacing: float
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """The parts of a zone's outline that face fluid (thesis 6.4): each edge cut into pieces of
+    ``spacing / 2``; a piece whose midpoint lies within ``spacing / 2`` of a wall line is dropped
+    (rubble resting on the floor or against a wall has no interface there); adjacent kept
+    pieces are merged back into one segment. Returns the segments' end points (k, 2), (k, 2)."""
+    starts, ends = [], []
+    wa = [w[:-1] for w in walls]
+    wb = [w[1:] for w in walls]
+    wall_a = np.concatenate(wa) if wa else np.zeros((0, 2))
+    wall_b = np.concatenate(wb) if wb else np.zeros((0, 2))
+    for p, q in zip(*polygon_edges(np.asarray(polygon, float))):
+        length = float(np.hypot(*(q - p)))
+        k = max(1, int(np.ceil(length / (0.5 * spacing))))
+        t = np.linspace(0.0, 1.0, k + 1)
+        nodes = p + t[:, None] * (q - p)
+        mids = 0.5 * (nodes[:-1] + nodes[1:])
+        keep = distance_to_segments(mids, wall_a, wall_b) > 0.5 * spacing if len(wall_a) else np.ones(k, bool)
+        i = 0
+        while i < k:
+            if not keep[i]:
+                i += 1
+                continue
+            j = i
+            while j + 1 < k and keep[j + 1]:
+                j += 1
+            starts.append(nodes[i])
+            ends.append(nodes[j + 1])
+            i = j + 1
+    if not starts:
+        return np.zeros((0, 2)), np.zeros((0, 2))
+    return np.asarray(starts), np.asarray(ends)

@@ -1,0 +1,219 @@
+"""Porous media (issue 5, thesis chapter 6): material laws, case keys, the variable-coefficient
+PPE, the interface average, a tank at rest over a porous bed and the Darcy-Forchheimer column."""
+import numpy as np
+import pytest
+
+from conftest import tank_case
+from ispher.case import CaseError, case_from_dict, dump_case
+from ispher.porous.properties import (
+    arbhabhirama_dinoy_cf, forchheimer_gradient, forchheimer_speed, mcdougal_permeability,
+)
+
+G = 9.81
+
+
+def test_thesis_permeability_and_cf_from_d50_and_porosity():
+    # thesis 6.5: n = 0.39, d50 = 0.55 cm -> K_p = 1.02e-8 m^2, C_f = 0.51 (FORMULAS.md: 1.0245e-8, 0.506)
+    kp = mcdougal_permeability(0.0055, 0.39)
+    assert kp == pytest.approx(1.02e-8, rel=5e-3)
+    assert arbhabhirama_dinoy_cf(0.0055, 0.39, kp) == pytest.approx(0.51, rel=1.5e-2)
+
+
+def test_forchheimer_speed_inverts_the_gradient():
+    kw = dict(permeability=1.02e-8, cf=0.51, porosity=0.39, viscosity=1e-6)
+    for u in (1e-4, 0.03, -0.2):
+        assert forchheimer_speed(forchheimer_gradient(u, **kw), **kw) == pytest.approx(u, rel=1e-12)
+
+
+def _porous(zone=None, **interface):
+    zone = zone or {"name": "bed", "polygon": [[0.0, 0.0], [0.4, 0.0], [0.4, 0.2], [0.0, 0.2]],
+                    "porosity": 0.39, "d50": 0.0055}
+    return {"zones": [zone], **({"interface": interface} if interface else {})}
+
+
+def test_case_derives_and_records_kp_and_cf():
+    case = case_from_dict(tank_case(porous=_porous()), source="<t>")
+    z = case.porous.zones[0]
+    assert z.permeability == pytest.approx(mcdougal_permeability(0.0055, 0.39))
+    assert z.cf == pytest.approx(arbhabhirama_dinoy_cf(0.0055, 0.39, z.permeability))
+    assert "McDougal" in z.properties_source and "Arbhabhirama" in z.properties_source
+    # the resolved case reads back to the same values and source
+    import yaml
+    again = case_from_dict(yaml.safe_load(dump_case(case)), source="<resolved>")
+    assert again.porous.zones[0] == z
+    # values given win over d50, and the source says so
+    given = case_from_dict(tank_case(porous=_porous({**_porous()["zones"][0], "permeability": 2e-8, "cf": 0.3})),
+                           source="<t>")
+    assert given.porous.zones[0].permeability == 2e-8 and given.porous.zones[0].properties_source == "given"
+
+
+@pytest.mark.parametrize("zone, words", [
+    ({"porosity": 0.39}, ["porous.zones[0]", "d50", "permeability"]),
+    ({"porosity": 1.2, "d50": 0.005}, ["porous.zones[0].porosity", "1.2", "< 1"]),
+    ({"porosity": 0.4, "d50": 0.005, "polygon": [[0, 0], [1, 1], [2, 2]]}, ["polygon", "no area"]),
+])
+def test_bad_porous_zone_is_a_clear_error(zone, words):
+    base = {"name": "bed", "polygon": [[0.0, 0.0], [0.4, 0.0], [0.4, 0.2], [0.0, 0.2]]}
+    with pytest.raises(CaseError) as err:
+        case_from_dict(tank_case(porous={"zones": [{**base, **zone}]}), source="case.yaml")
+    text = str(err.value)
+    assert "case.yaml" in text and all(w in text for w in words), text
+
+
+def test_overlapping_zones_are_an_error():
+    a = {"name": "a", "polygon": [[0, 0], [0.2, 0], [0.2, 0.2], [0, 0.2]], "porosity": 0.4, "d50": 0.01}
+    b = {**a, "name": "b", "polygon": [[0.1, 0.1], [0.3, 0.1], [0.3, 0.3], [0.1, 0.3]]}
+    with pytest.raises(CaseError, match="overlap"):
+        case_from_dict(tank_case(porous={"zones": [a, b]}), source="<t>")
+    touching = {**a, "name": "c", "polygon": [[0.2, 0], [0.4, 0], [0.4, 0.2], [0.2, 0.2]]}
+    case_from_dict(tank_case(porous={"zones": [a, touching]}), source="<t>")  # sharing an edge is fine
+
+
+def test_variable_coefficient_ppe_is_symmetric_and_harmonic():
+    from ispher.engine.kernel import kernel_norm
+    from ispher.engine.neighbours import build_neighbour_list
+    from ispher.ppe.assembly import assemble_ppe_matrix, pair_coefficient
+
+    rng = np.random.default_rng(3)
+    d0, h = 0.01, 0.013
+    g = np.stack(np.meshgrid(np.arange(12), np.arange(12)), -1).reshape(-1, 2) * d0
+    x = g + rng.uniform(-0.2, 0.2, g.shape) * d0
+    n = len(x)
+    vol = np.full(n, d0 * d0)
+    off, idx = build_neighbour_list(x, n, 2 * h)
+    coef = np.where(x[:, 1] < 0.06, 0.3, 1.0)
+    row_of = np.where(x[:, 1] > 0.1, -1, np.arange(n))
+    norm = kernel_norm(h)
+    ip, c, v, _ = assemble_ppe_matrix(x=x, volume=vol, n_centre=n, offsets=off, indices=idx, row_of=row_of, h=h,
+                                      norm=norm, eta2=(0.1 * h) ** 2, rho0=1000.0, full=True, coef=coef)
+    import scipy.sparse as sp
+    M = sp.csr_matrix((v, c, ip), shape=(n, n))
+    active = row_of >= 0
+    Ma = M[active][:, active]
+    assert abs(Ma - Ma.T).max() <= 1e-12 * abs(Ma).max()
+    a, b = next((a, b) for a in range(n) for b in range(n) if active[a] and active[b] and a != b
+                and coef[a] != coef[b] and M[a, b] != 0.0)
+    k = pair_coefficient(x, vol, a, b, h, norm, (0.1 * h) ** 2, 1000.0)
+    assert -M[a, b] == pytest.approx(k * 2 * 0.3 / 1.3, rel=1e-12)  # harmonic mean of 0.3 and 1
+
+
+def test_interface_average_keeps_a_uniform_pressure_and_only_touches_the_zone():
+    from ispher.engine.kernel import kernel_norm
+    from ispher.engine.neighbours import build_neighbour_list
+    from ispher.porous.interface import interface_average
+
+    d0, h = 0.01, 0.013
+    x = np.stack(np.meshgrid(np.arange(10), np.arange(10)), -1).reshape(-1, 2) * d0
+    n = len(x)
+    off, idx = build_neighbour_list(x, n, 2 * h)
+    vol = np.full(n, d0 * d0)
+    zone = np.abs(x[:, 1] - 0.045) < 0.02
+    fixed = np.zeros(n, bool)
+    p = np.full(n, 7.0)
+    out = interface_average(x, p, vol, zone, fixed, n, off, idx, h, kernel_norm(h))
+    assert np.allclose(out, 7.0)
+    jump = np.where(x[:, 1] < 0.045, 100.0, 0.0)
+    out = interface_average(x, jump, vol, zone, fixed, n, off, idx, h, kernel_norm(h))
+    assert np.array_equal(out[~zone], jump[~zone])
+    z = zone & (np.abs(x[:, 0] - 0.05) < 1e-9)
+    assert np.all(np.diff(out[z][np.argsort(x[z, 1])]) < 0)  # the jump is smoothed, monotone, inside (0, 100)
+    assert out[z].min() > 0.0 and out[z].max() < 100.0
+    # the first-order form reproduces a linear (hydrostatic) field, also at the zone's edges
+    from ispher.porous.interface import LINEAR, SHEPARD
+    ramp = 1000.0 * 9.81 * (0.3 - x[:, 1]) + 50.0 * x[:, 0]
+    lin = interface_average(x, ramp, vol, zone, fixed, n, off, idx, h, kernel_norm(h), LINEAR)
+    she = interface_average(x, ramp, vol, zone, fixed, n, off, idx, h, kernel_norm(h), SHEPARD)
+    assert np.allclose(lin, ramp, rtol=0, atol=1e-9 * ramp.max())
+    assert np.abs(she - ramp)[zone].max() > 10.0  # Shepard shifts it at the edges (> 10 Pa here)
+
+
+def test_no_porous_zone_no_porous_work(make_tank):
+    from ispher.simulation import Simulation
+
+    sim = Simulation(make_tank(end=0.01), progress=False)
+    assert sim.stepper.porous is None and "porosity" not in sim.point_data()
+
+
+@pytest.mark.parametrize("averaging", ["linear", "off"])
+def test_tank_at_rest_over_a_porous_bed_stays_hydrostatic(averaging):
+    """Water at rest over (and in) a porous bed: n g and n grad P balance, P = rho g (H - y)
+    through the interface, for the pure and mixed schemes; 1 s, D0 = 0.02 m. (The thesis's
+    zeroth-order 'kernel' average does not keep it: 0.029 m/s at alpha = 0, docs/porous.md.)"""
+    from ispher.simulation import Simulation
+
+    for alpha in (0.0, 0.05, 1.0):
+        case = case_from_dict(tank_case(d0=0.02, alpha=alpha, end=1.0, porous=_porous(averaging=averaging)),
+                              source="<t>")
+        samples = []
+
+        def sample(sim, _r):
+            if sim.t < 0.8:
+                return
+            P = sim.particles
+            y, p = P.x[:P.n_fluid, 1], P.p[:P.n_fluid]
+            inner = (y > 0.05) & (y < 0.33)
+            samples.append(p[inner].mean() / (1000.0 * G * (0.4 - y[inner])).mean())
+
+        sim = Simulation(case, progress=False)
+        res = sim.run(on_step=[sample])
+        assert res.status == "ok", res.reason
+        assert abs(np.mean(samples) - 1.0) < 0.02, (alpha, np.mean(samples))
+        speed = np.linalg.norm(sim.particles.u[:sim.particles.n_fluid], axis=1).max()
+        assert speed < 0.01 * np.sqrt(G * 0.4), (alpha, speed)
+        assert "porosity" in sim.point_data()
+
+
+def darcy_column(d0=0.01, end=0.5, averaging="linear"):
+    """A 0.4 m water column falling in a free-slip tube, its lower 0.3 m inside a porous block
+    (n = 0.39, d50 = 0.55 cm): the upper part pushes the lower through the block."""
+    return {
+        "name": "darcy_column",
+        "particles": {"spacing": d0},
+        "geometry": {"tank": {"length": 0.1, "height": 2.5},
+                     "fluid_blocks": [{"origin": [0.0, 1.6], "size": [0.1, 0.4]}]},
+        "boundaries": {"no_slip": False},
+        "porous": _porous({"name": "block", "polygon": [[0, 0.5], [0.1, 0.5], [0.1, 1.9], [0, 1.9]],
+                           "porosity": 0.39, "d50": 0.0055}, averaging=averaging),
+        "ppe": {"alpha": 0.05},
+        "time": {"end": end},
+        "output": {"interval": 0.05, "format": "none"},
+    }
+
+
+def column_speeds(case):
+    """(t, measured falling speed, Darcy-Forchheimer speed at the column's hydraulic gradient)."""
+    from ispher.simulation import Simulation
+
+    z = case.porous.zones[0]
+    top = max(p[1] for p in z.polygon)
+    d0 = case.particles.spacing
+    rows = []
+
+    def sample(sim, _r):
+        P = sim.particles
+        y, v = P.x[:P.n_fluid, 1], P.u[:P.n_fluid, 1]
+        lo, hi = y.min() - 0.5 * d0, y.max() + 0.5 * d0
+        gradient = (hi - lo) / (min(top, hi) - lo)  # total head over the wetted block length
+        law = forchheimer_speed(G * gradient, permeability=z.permeability, cf=z.cf, porosity=z.porosity,
+                                viscosity=case.fluid.viscosity)
+        rows.append((sim.t, -v.mean(), law))
+
+    sim = Simulation(case, progress=False)
+    res = sim.run(on_step=[sample])
+    assert res.status == "ok", res.reason
+    return np.asarray(rows)
+
+
+def test_darcy_forchheimer_column_within_5_percent():
+    """Thesis eq. 6.4 at steady state is the Darcy-Forchheimer law (nu/K_p) u + (C_f n/sqrt K_p) u^2
+    = g i, i = column length / wetted block length; the scheme must reach it (issue 5: within 5 %)."""
+    rows = column_speeds(case_from_dict(darcy_column(), source="<column>"))
+    late = rows[rows[:, 0] > 0.05]
+    ratio = late[:, 1] / late[:, 2]
+    assert np.all(np.abs(ratio - 1.0) < 0.05), (ratio.min(), ratio.max())
+    # both drag terms matter here: the quadratic one is 40-60 % of the total
+    z = case_from_dict(darcy_column(), source="<c>").porous.zones[0]
+    u = late[-1, 2]
+    quad = z.cf * z.porosity / np.sqrt(z.permeability) * u * u
+    assert 0.3 < quad / forchheimer_gradient(u, permeability=z.permeability, cf=z.cf, porosity=z.porosity,
+                                             viscosity=1e-6) < 0.7
