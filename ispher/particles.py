@@ -32,6 +32,9 @@ class Particles:
     wall_normal: np.ndarray  # (n_wall, 2) unit normal into the fluid
     n_fluid: int
     n_wall: int
+    #: (n_wall, 2) second normal of a wall particle at a convex corner (walls.WallParticles.normal2);
+    #: None: the same as wall_normal
+    wall_normal2: np.ndarray | None = None
 
     @property
     def n(self) -> int:

@@ -18,7 +18,8 @@ import numpy as np
 __all__ = ["PlotError", "plot_run"]
 
 PROBE_UNITS = {"pressure": "pressure (Pa)", "gauge": "surface elevation - datum (m)",
-               "force": "force (N/m, or F/(rho g d^2))", "runup": "run-up - datum (m)"}
+               "force": "force (N/m, or F/(rho g d^2))", "runup": "run-up - datum (m)",
+               "fluid_pressure": "pressure (Pa)"}
 MARKERS = "osD^v<>"
 
 

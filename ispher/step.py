@@ -214,6 +214,7 @@ class ISPHStep:
         self.stop_on_ppe_failure = case.ppe.on_failure == "stop"
         self.guard = StateGuard.from_case(case, scene)
         self.contact_distance = case.boundaries.contact_distance * scene.spacing
+        self.wall_normal2 = particles.wall_normal if particles.wall_normal2 is None else particles.wall_normal2
         self.wall_contacts = 0
         self.solver = PPESolver(tol=case.ppe.tol, max_iter=case.ppe.max_iter,
                                 preconditioner=case.ppe.preconditioner, reuse_steps=case.ppe.amg_reuse_steps,
@@ -437,7 +438,7 @@ class ISPHStep:
 
         n_contact = 0
         if self.contact_distance > 0.0:
-            hit = ops.wall_contact(x_new, u_new, nf, offsets, indices, P.wall_of, P.wall_normal,
+            hit = ops.wall_contact(x_new, u_new, nf, offsets, indices, P.wall_of, P.wall_normal, self.wall_normal2,
                                    0.5 * self.scene.wall_spacing, self.contact_distance)
             n_contact = int(hit.sum())
             if n_contact:
@@ -450,7 +451,7 @@ class ISPHStep:
         n_inner = int(inner.sum())
         E_den = float(np.abs(rho_new[:nf][inner] - rho0).sum() / (rho0 * n_inner)) if n_inner else 0.0
         E_div = float(np.abs(div_new[:nf][inner]).sum() / n_inner) if n_inner else 0.0
-        side = ops.nearest_boundary_side(x_new, nf, nc, offsets, indices, P.wall_of, P.wall_normal)
+        side = ops.nearest_boundary_side(x_new, nf, nc, offsets, indices, P.wall_of, P.wall_normal, self.wall_normal2)
         crossing = np.flatnonzero((side < 0.0) & ~self.crossed[P.id[:nf]])  # fluid rows, newly behind a wall
         t0 = self.timer.add("operators", t0)
 

@@ -82,12 +82,49 @@ def test_wall_contact_puts_particles_back_at_the_contact_distance(make_tank):
     u[b] = [0.3, -1.0]    # same velocity but at its lattice place: not touched
     offsets, indices = build_neighbour_list(x, P.n_centre, 2.0 * scene.h + 0.3 * scene.spacing)
     before = x.copy()
-    hit = ops.wall_contact(x, u, nf, offsets, indices, P.wall_of, P.wall_normal,
+    hit = ops.wall_contact(x, u, nf, offsets, indices, P.wall_of, P.wall_normal, P.wall_normal2,
                            0.5 * scene.wall_spacing, 0.25 * scene.spacing)
     assert hit[a] == 1 and hit.sum() == 1
     assert np.isclose(x[a, 1], 0.25 * scene.spacing) and np.isclose(x[a, 0], before[a, 0])
     assert np.allclose(u[a], [0.3, 0.0])  # the tangential velocity is kept
     assert np.allclose(u[b], [0.3, -1.0]) and np.allclose(np.delete(x, a, 0), np.delete(before, a, 0))
+
+
+def test_a_submerged_step_corner_leaves_the_lattice_alone_and_holds_at_rest():
+    """A convex corner (the top of a submerged step): the corner wall particle stands for both
+    segments, and no fluid particle at its lattice place beside or above it is in contact or
+    behind a wall; water at rest around the step stays at rest (before the fix the particle
+    beside the face was measured against the top, pushed up into its neighbour: 1.5 MPa)."""
+    from ispher.case import case_from_dict
+    from ispher.simulation import Simulation
+
+    d0 = 0.04
+    data = {"name": "step", "particles": {"spacing": d0},
+            "geometry": {"walls": [{"name": "flume", "points": [[0.0, 1.2], [0.0, 0.4], [1.0, 0.4], [1.0, 0.0],
+                                                                 [2.0, 0.0], [2.0, 1.2]]}],
+                         "fluid_blocks": [{"origin": [0.0, 0.4], "size": [1.0, 0.4]},
+                                          {"origin": [1.0, 0.0], "size": [1.0, 0.8]}]},
+            "ppe": {"alpha": 0.05}, "time": {"end": 0.3}, "output": {"format": "none"}}
+    case = case_from_dict(data, source="<step>")
+    P, scene = build(case)
+    nf = P.n_fluid
+    corner = np.flatnonzero(np.linalg.norm(P.x[nf:P.n_centre] - [0.98, 0.38], axis=1) < 1e-9)
+    assert corner.size == 1
+    n1, n2 = P.wall_normal[corner[0]], P.wall_normal2[corner[0]]
+    assert abs(n1 @ n2) < 1e-9 and np.allclose(np.sort(n1 + n2), [1.0, 1.0])  # up and right
+    x, u = P.x.copy(), np.zeros_like(P.x)
+    offsets, indices = build_neighbour_list(x, P.n_centre, 2.0 * scene.h + 0.3 * scene.spacing)
+    hit = ops.wall_contact(x, u, nf, offsets, indices, P.wall_of, P.wall_normal, P.wall_normal2,
+                           0.5 * scene.wall_spacing, 0.25 * scene.spacing)
+    assert hit.sum() == 0 and np.array_equal(x, P.x)
+    side = ops.nearest_boundary_side(x, nf, P.n_centre, offsets, indices, P.wall_of, P.wall_normal, P.wall_normal2)
+    assert side.min() > 0.0
+    sim = Simulation(case, progress=False)
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    speed = np.linalg.norm(sim.particles.u[:nf], axis=1).max()
+    assert speed < 0.01 * np.sqrt(9.81 * 0.8), speed
+    assert sim.stepper.wall_contacts == 0
 
 
 def test_probe_sensor_face_averages_the_wall_particles_within_its_radius(make_tank):

@@ -134,7 +134,7 @@ def test_no_porous_zone_no_porous_work(make_tank):
     assert sim.stepper.porous is None and "porosity" not in sim.point_data()
 
 
-@pytest.mark.parametrize("averaging", ["linear", "off"])
+@pytest.mark.parametrize("averaging", ["linear", False])
 def test_tank_at_rest_over_a_porous_bed_stays_hydrostatic(averaging):
     """Water at rest over (and in) a porous bed: n g and n grad P balance, P = rho g (H - y)
     through the interface, for the pure and mixed schemes; 1 s, D0 = 0.02 m. (The thesis's

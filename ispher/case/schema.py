@@ -56,6 +56,11 @@ def _not_bool_int(v: Any) -> Any:
     return v
 
 
+def _false_is_none(v: Any) -> Any:
+    # YAML 1.1 reads off / no / false as False: for a switch that means "none"
+    return "none" if v is False else v
+
+
 Real = Annotated[float, BeforeValidator(_not_bool_number)]
 Integer = Annotated[int, BeforeValidator(_not_bool_int)]
 # Constraints go before the validator so the JSON schema shows minimum/maximum.
@@ -403,6 +408,7 @@ PROBE_KEYS = {
     "gauge": ("x", "datum"),
     "force": ("wall", "segments", "normalise", "depth"),
     "runup": ("wall", "datum"),
+    "fluid_pressure": ("position",),
 }
 """The keys each probe type reads (besides name and type); any other is an error."""
 
@@ -420,15 +426,17 @@ class Probe(_Model):
     name: str = _field(..., "Name of the probe, unique; the probes.csv column header.",
                        min_length=1, allowed="a non-empty name without commas, quotes or "
                        "line breaks, not 't'")
-    type: Literal["pressure", "gauge", "force", "runup"] = _field(
+    type: Literal["pressure", "gauge", "force", "runup", "fluid_pressure"] = _field(
         "pressure", "What is measured: 'pressure' (Pa) interpolates the pressure of the nearby "
         "wall particles; 'gauge' (m) is the free-surface elevation at x minus datum; "
         "'force' (N/m, or F/(rho g d^2) when normalised) integrates the wall-particle "
         "pressure along a wall face; 'runup' (m) is the elevation of the highest wet point "
-        "on a wall minus datum.")
+        "on a wall minus datum; 'fluid_pressure' (Pa) is the pressure at a point in the fluid, "
+        "from the particles in the same medium (porous zone or clear water) as the point.")
     position: Vec2 | None = _field(
         None, "pressure probe: point [x, y] on a wall (within 2 * particles.spacing of a wall "
-        "segment).", unit="m", allowed="required for type 'pressure'")
+        "segment); fluid_pressure probe: point [x, y] in the fluid.", unit="m",
+        allowed="required for types 'pressure' and 'fluid_pressure'")
     x: Real | None = _field(
         None, "gauge probe: abscissa at which the free-surface elevation is measured.",
         unit="m", allowed="required for type 'gauge'")
@@ -618,10 +626,11 @@ class PorousInterface(_Model):
     after the PPE solve, a particle's pressure becomes the kernel average of its
     interface-zone neighbours' pressures."""
 
-    averaging: Literal["kernel", "linear", "off"] = _field(
+    averaging: Annotated[Literal["kernel", "linear", "none"], BeforeValidator(_false_is_none)] = _field(
         "linear", "Pressure average over the interface zone after the PPE (thesis 6.4): 'kernel' is "
         "the thesis's kernel (Shepard) average, 'linear' its first-order form that keeps a "
-        "hydrostatic pressure (a departure, see docs/porous.md), 'off' none (to measure the effect).")
+        "hydrostatic pressure (a departure, see docs/porous.md), 'none' (or false) no average, "
+        "to measure its effect.")
     width: PositiveReal = _field(4.0, "Total width of the interface zone, in D0, centred on the "
                                  "porous boundary (thesis: 4 D0, 2 D0 on each side).")
 
@@ -1115,7 +1124,7 @@ def _probe_problems(probes: tuple[Probe, ...], walls: _Walls | None,
                 out.append((("probes", i, key), f"= {value!r}: not read by a {pr.type!r} probe "
                             f"(it reads: {', '.join(keys)})"))
         required = {"pressure": ("position",), "gauge": ("x",), "force": ("wall",),
-                    "runup": ("wall",)}[pr.type]
+                    "runup": ("wall",), "fluid_pressure": ("position",)}[pr.type]
         for key in required:
             if getattr(pr, key) is None:
                 out.append((("probes", i, key), f"required key missing for a {pr.type!r} probe "

@@ -162,25 +162,29 @@ def _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of):
 
 
 @jit_parallel
-def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_normal):
+def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_normal, wall_normal2):
     """Signed distance of every fluid particle from the wall line at its nearest boundary particle.
 
     ``wall_of[j - n_fluid]`` maps any boundary particle ``j`` to its wall particle,
     ``wall_normal`` (per wall particle, unit, into the fluid). A negative value means
     the particle sits behind a wall: it crossed it. ``+inf`` when no boundary
-    particle is in range.
+    particle is in range. At a convex corner (``wall_normal2`` differs) the solid is
+    behind both segments, so the distance is the larger of the two.
     """
     side = np.full(n_fluid, np.inf)
     for a in prange(n_fluid):
         wbest = _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of)
         if wbest >= 0:
             w = wbest - n_fluid
-            side[a] = (x[a, 0] - x[wbest, 0]) * wall_normal[w, 0] + (x[a, 1] - x[wbest, 1]) * wall_normal[w, 1]
+            rx = x[a, 0] - x[wbest, 0]
+            ry = x[a, 1] - x[wbest, 1]
+            side[a] = max(rx * wall_normal[w, 0] + ry * wall_normal[w, 1],
+                          rx * wall_normal2[w, 0] + ry * wall_normal2[w, 1])
     return side
 
 
 @jit_parallel
-def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, line_offset, min_distance):
+def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, wall_normal2, line_offset, min_distance):
     """Put fluid particles closer than ``min_distance`` to a wall line back at that distance.
 
     The wall line lies ``line_offset`` (half the wall spacing) in front of the wall
@@ -190,6 +194,10 @@ def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, line_off
     fluid particle (1 = corrected). Not a physical model: a last-resort contact that
     keeps a particle which the pressure did not stop from tunnelling through the dummy
     layers (a pure divergence-free source, alpha = 0, has nothing that restores positions).
+    At a convex corner the nearest wall particle stands for two segments (``wall_normal2``):
+    the particle is in front of the solid if it is in front of either, so the larger
+    distance counts, along its normal (with one normal, the fluid beside a step's vertical
+    face was measured against the step's top and pushed up into its neighbours: 1.5 MPa).
     """
     hit = np.zeros(n_fluid, np.int8)
     for a in prange(n_fluid):
@@ -197,9 +205,17 @@ def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, line_off
         if wbest < 0:
             continue
         w = wbest - n_fluid
+        rx = x[a, 0] - x[wbest, 0]
+        ry = x[a, 1] - x[wbest, 1]
         nx = wall_normal[w, 0]
         ny = wall_normal[w, 1]
-        dist = (x[a, 0] - x[wbest, 0]) * nx + (x[a, 1] - x[wbest, 1]) * ny - line_offset
+        d1 = rx * nx + ry * ny
+        d2 = rx * wall_normal2[w, 0] + ry * wall_normal2[w, 1]
+        if d2 > d1:
+            nx = wall_normal2[w, 0]
+            ny = wall_normal2[w, 1]
+            d1 = d2
+        dist = d1 - line_offset
         if dist < min_distance:
             x[a, 0] += (min_distance - dist) * nx
             x[a, 1] += (min_distance - dist) * ny

@@ -122,7 +122,7 @@ def build(case) -> tuple[Particles, Scene]:
     particles = Particles(
         x=x, u=np.zeros((n, 2)), p=np.zeros(n), rho=np.full(n, rho0), mass=mass, kind=kind,
         id=np.arange(n, dtype=np.int64), free_surface=np.zeros(n, bool), wall_of=wall_of,
-        wall_normal=walls.normal.copy(), n_fluid=nf, n_wall=nw,
+        wall_normal=walls.normal.copy(), n_fluid=nf, n_wall=nw, wall_normal2=walls.normal2.copy(),
     )
 
     if sol is not None:

@@ -26,6 +26,10 @@ class WallParticles:
     dummy_wall: np.ndarray  # (nd,) index of the wall particle a dummy copies its pressure from
     names: tuple[str, ...]
     dummy_wall_name: np.ndarray  # (nd,) index into names of the polyline a dummy was built for
+    #: (nw, 2) the other segment's normal where a wall particle stands for two segments at a
+    #: convex corner (both segments' end cells fall on it), else ``normal``. The fluid there is
+    #: outside the solid if it is in front of either segment: distance = max over the two
+    normal2: np.ndarray | None = None
 
 
 def _segments(polylines):
@@ -116,9 +120,16 @@ def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, 
         side[own] = signed_side(pts[own], [polylines[w]])
     ok = (pri == 0) | (side < -0.25 * spacing)
     pts, nrm, wid, pri = pts[ok], nrm[ok], wid[ok], pri[ok]
+    cand_w, cand_n = pts[pri == 0], nrm[pri == 0]
     keep = _dedupe(pts, 0.5 * spacing)
     pts, nrm, wid, pri = pts[keep], nrm[keep], wid[keep], pri[keep]
     is_wall = pri == 0
+    # convex corners: a wall particle that absorbed another segment's end cell keeps its normal too
+    nrm2 = nrm[is_wall].copy()
+    for i, twins in enumerate(cKDTree(cand_w).query_ball_point(pts[is_wall], 0.5 * spacing)):
+        for j in twins:
+            if cand_n[j] @ nrm2[i] < 0.999 and np.allclose(nrm2[i], nrm[is_wall][i]):
+                nrm2[i] = cand_n[j]
     xw, xd = pts[is_wall], pts[~is_wall]
     _, nearest = cKDTree(xw).query(xd) if len(xd) else (None, np.zeros(0, np.int64))
     nearest = np.asarray(nearest, np.int64)
@@ -130,7 +141,7 @@ def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, 
                 idx = np.flatnonzero(pool)
                 nearest[sel] = idx[cKDTree(xw[idx]).query(xd[sel])[1]]
     return WallParticles(xw, nrm[is_wall], wid_w, xd, nearest,
-                         tuple(name for name, _ in polylines), wid_d)
+                         tuple(name for name, _ in polylines), wid_d, nrm2)
 
 
 def _dedupe(points, radius):

@@ -37,7 +37,7 @@ class PorousMedia:
         self.nu = float(viscosity)
         self.spacing = scene.spacing
         #: interface average: None (off), SHEPARD (thesis 6.4) or LINEAR (ispher.porous.interface)
-        self.averaging = {"off": None, "kernel": SHEPARD, "linear": LINEAR}[porous.interface.averaging]
+        self.averaging = {"none": None, "kernel": SHEPARD, "linear": LINEAR}[porous.interface.averaging]
         self.half_width = 0.5 * porous.interface.width * scene.spacing
         walls = [np.asarray(pts, float) for _, pts in scene.polylines]
         segs = [interface_segments(poly, walls, scene.spacing) for poly in self.polygons]

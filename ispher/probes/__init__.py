@@ -23,6 +23,13 @@ dummy particles never change index, so a probe may keep their indices.
   ``rho0 |g| d^2`` (thesis 4.3).
 * ``RunupProbe``: the elevation of the highest wet point of a wall, a fluid particle
   within one D0 of the wall line on its fluid side, projected onto the line.
+* ``FluidPressureProbe`` (issue 5, thesis table 6-1: pressure pairs across a porous
+  interface): the pressure at a point inside the fluid, the value at the point of the
+  kernel-weighted least-squares plane through the fluid particles within 2h that lie in
+  the same medium as the point (the same porous zone, or clear water). One-sided by
+  design, so a pair of probes on either side of an interface compares the two media's
+  pressures; first order, so the hydrostatic gradient does not bias a one-sided
+  support (a plain kernel average would, by about rho g h / 2).
 """
 from __future__ import annotations
 
@@ -31,7 +38,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["GaugeProbe", "ForceProbe", "RunupProbe", "build_probe", "column_kernel", "bed_elevation"]
+__all__ = ["GaugeProbe", "ForceProbe", "RunupProbe", "FluidPressureProbe", "build_probe", "column_kernel",
+           "bed_elevation"]
 
 
 def column_kernel(h: float, n: int = 4001) -> tuple[np.ndarray, np.ndarray]:
@@ -132,6 +140,39 @@ class RunupProbe:
         return best - self.datum if best > -math.inf else math.nan
 
 
+@dataclass(frozen=True)
+class FluidPressureProbe:
+    name: str
+    point: np.ndarray  # (2,)
+    h: float
+    polygons: tuple  # the porous zones' outlines (empty without porous zones)
+    medium: int  # index of the zone holding the point, -1: clear water
+
+    def sample(self, P) -> float:
+        from ..engine.kernel import kernel_norm, w_cubic
+        from ..porous.zones import points_in_polygon
+
+        x = P.x[:P.n_fluid]
+        d = x - self.point
+        r = np.hypot(d[:, 0], d[:, 1])
+        sel = np.flatnonzero(r < 2.0 * self.h)
+        if self.polygons:
+            zone = np.full(sel.size, -1)
+            for k, poly in enumerate(self.polygons):
+                zone[(zone < 0) & points_in_polygon(x[sel], poly)] = k
+            sel = sel[zone == self.medium]
+        if sel.size == 0:
+            return math.nan
+        norm = kernel_norm(self.h)
+        w = np.array([w_cubic(float(q), self.h, norm) for q in r[sel]])
+        p = P.p[:P.n_fluid][sel]
+        A = np.column_stack([np.ones(sel.size), d[sel]])
+        M = A.T @ (w[:, None] * A)
+        if sel.size >= 3 and np.linalg.cond(M) < 1e8:
+            return float(np.linalg.solve(M, A.T @ (w * p))[0])
+        return float(w @ p / w.sum())
+
+
 def _wall_points(polylines, name):
     for n, pts in polylines:
         if n == name:
@@ -147,6 +188,13 @@ def build_probe(pr, *, case, particles, scene):
         s, w1 = column_kernel(scene.h)
         bed = bed_elevation(pr.x, scene.polylines, P.x[:P.n_fluid], d0)
         return GaugeProbe(pr.name, float(pr.x), bed, float(pr.datum), s, w1, 2.0 * scene.h, scene.rho0)
+    if pr.type == "fluid_pressure":
+        point = np.asarray(pr.position, float)
+        polygons = tuple(np.asarray(z.polygon, float) for z in case.porous.zones) if case.porous else ()
+        from ..porous.zones import points_in_polygon
+
+        medium = next((k for k, poly in enumerate(polygons) if points_in_polygon(point[None], poly)[0]), -1)
+        return FluidPressureProbe(pr.name, point, scene.h, polygons, medium)
     pts = _wall_points(scene.polylines, pr.wall)
     if pr.type == "force":
         first, last = pr.segments if pr.segments is not None else (0, len(pts) - 2)

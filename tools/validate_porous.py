@@ -1,0 +1,187 @@
+"""Porous media (issue 5): Liu et al. (1999) porous dam break, Packwood & Peregrine porous bed,
+the Darcy-Forchheimer column.
+
+    python tools/validate_porous.py --liu  [--out out/porous_liu] [--set KEY=VALUE ...] [--no-run]
+    python tools/validate_porous.py --bed  [--out out/porous_bed] [--set ...] [--no-run]
+    python tools/validate_porous.py --darcy
+
+``--liu`` runs cases/porous_dam_break_liu.yaml (gauges every 2 cm) and compares the
+free-surface profile at t = 0.35, 0.75, 1.15, 1.55, 1.95 s with the laboratory profiles
+(../shared/reference/liu1999_porous_dambreak_olaflow, b2..b6): RMS of the elevation
+difference at the data points, and a plot. ``--bed`` runs cases/porous_bed.yaml and compares
+the crest height H(x) / H_i with Packwood & Peregrine (1980) as the thesis reads it
+(FORMULAS.md: H/H_i = 1/(1 + C_s H_i x / h0^2), C_s = 0.4 K_h h_p / (C_0 h0)), and the pressure
+pairs 1 mm either side of the interface (difference over the local peak dynamic pressure,
+goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
+measured speed against the Darcy-Forchheimer law. K_p and C_f come from d50 and n by the
+thesis's laws in every case: nothing is fitted to the data compared with.
+"""
+from __future__ import annotations
+
+import argparse
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tools"))
+from _refdata import load_run, pyplot  # noqa: E402
+
+LIU = ROOT.parent / "shared" / "reference" / "liu1999_porous_dambreak_olaflow"
+LIU_TIMES = {"b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
+G = 9.81
+
+
+def run(case, out, sets):
+    cmd = [sys.executable, "-m", "ispher", "run", str(case), "--out", str(out), "--quiet"]
+    cmd += [x for s in sets for x in ("--set", s)]
+    print("$", " ".join(cmd[1:]), flush=True)
+    subprocess.run(cmd, check=False, cwd=ROOT)
+
+
+def gauge_profile(probes, t, prefix="G"):
+    """(x, eta) of the gauges named ``{prefix}{x in mm}`` at the sample nearest ``t``."""
+    k = int(np.argmin(np.abs(probes["t"] - t)))
+    names = sorted((n for n in probes if n.startswith(prefix) and n[len(prefix):].isdigit()),
+                   key=lambda n: int(n[len(prefix):]))
+    x = np.array([int(n[len(prefix):]) / 1000.0 for n in names])
+    return x, np.array([probes[n][k] for n in names]), float(probes["t"][k])
+
+
+def liu(args):
+    out = Path(args.out or "out/porous_liu")
+    if not args.no_run:
+        run(ROOT / "cases" / "porous_dam_break_liu.yaml", out, args.set)
+    r = load_run(out)
+    s = r["summary"]
+    print(f"status {s.get('status')}, {s.get('n_fluid')} fluid particles, {s.get('n_steps')} steps, "
+          f"{s.get('wall_time_s', float('nan')):.0f} s wall")
+    plt = pyplot()
+    fig, axes = plt.subplots(len(LIU_TIMES), 1, figsize=(8, 11), sharex=True)
+    print("\n| t (s) | RMS eta error (m) | RMS / reservoir depth 0.353 m | data points |\n|---|---|---|---|")
+    total = []
+    for ax, (name, t) in zip(axes, LIU_TIMES.items()):
+        data = np.loadtxt(LIU / f"{name}.dat")
+        x, eta, t_run = gauge_profile(r["probes"], t)
+        m = (data[:, 0] >= x[0]) & (data[:, 0] <= x[-1])
+        d = np.interp(data[m, 0], x, eta) - data[m, 1]
+        rms = float(np.sqrt(np.mean(d * d)))
+        total.append(d)
+        print(f"| {t:.2f} | {rms:.4f} | {rms / 0.35335:.1%} | {int(m.sum())} |")
+        ax.plot(data[:, 0], data[:, 1], "ko", ms=3, label="Liu et al. 1999 (experiment)")
+        ax.plot(x, eta, "-", label=f"ispher t = {t_run:.3f} s")
+        ax.axvspan(0.30, 0.59, color="0.85", zorder=0)
+        ax.set_ylabel("eta (m)")
+        ax.set_ylim(0, 0.4)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+        ax.set_title(f"t = {t} s (RMS {rms * 100:.1f} cm)", fontsize=8)
+    allv = np.concatenate(total)
+    print(f"\nall five times: RMS {np.sqrt(np.mean(allv ** 2)):.4f} m")
+    axes[-1].set_xlabel("x (m); grey: porous block")
+    fig.tight_layout()
+    path = Path(args.fig_dir or out) / "liu1999_profiles.png"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    print(f"wrote {path}")
+
+
+def packwood_peregrine(x, *, hi, h0, hp, kp, nu=1e-6):
+    """H/H_i of FORMULAS.md (thesis 6.11-6.14 as read): 1 / (1 + C_s H_i x / h0^2)."""
+    kh = kp * G / nu
+    c0 = math.sqrt(G * h0) * (1.0 + hi / (2.0 * h0))
+    cs = 0.4 * kh * hp / (c0 * h0)
+    return 1.0 / (1.0 + cs * hi * np.asarray(x) / h0 ** 2)
+
+
+def bed(args):
+    from ispher.case import load_case
+
+    out = Path(args.out or "out/porous_bed")
+    case_path = ROOT / "cases" / "porous_bed.yaml"
+    if not args.no_run:
+        run(case_path, out, args.set)
+    case = load_case(case_path, args.set)
+    zone = case.porous.zones[0]
+    x_bed = min(p[0] for p in zone.polygon)
+    h_p = max(p[1] for p in zone.polygon)
+    h0 = 0.8 - h_p
+    hi = case.waves.paddle.goring.amplitude
+    r = load_run(out)
+    s, pr = r["summary"], r["probes"]
+    print(f"status {s.get('status')} ({s.get('reason', '')}), {s.get('n_fluid')} fluid particles, "
+          f"{s.get('n_steps')} steps to {s.get('t_end')} s, {s.get('wall_time_s', float('nan')):.0f} s wall")
+    gauges = sorted((n for n in pr if n.startswith("G")), key=lambda n: float(n[1:]))
+    xs = np.array([float(n[1:]) for n in gauges])
+    crest = np.array([np.nanmax(pr[n]) for n in gauges])
+    dist = xs - x_bed
+    theory = packwood_peregrine(dist, hi=hi, h0=h0, hp=h_p, kp=zone.permeability)
+    h_first = crest[0]
+    print(f"\nH_i = {hi} m (paddle target); crest at x = {xs[0]} m (first gauge): {h_first:.4f} m")
+    print("\n| distance over the bed (m) | H/H_i ispher | H/H(first gauge) ispher | Packwood & Peregrine |\n|---|---|---|---|")
+    for d, c, th in zip(dist, crest, theory):
+        if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
+            print(f"| {d:g} | {c / hi:.3f} | {c / h_first:.3f} | {th:.3f} |")
+    print("(thesis SPH at 36 m: 0.672; the formula: 0.695)")
+    # pressure pairs
+    print("\n| x (m) | peak dynamic pressure (Pa) | max |P_above - P_below| (Pa) | ratio |\n|---|---|---|---|")
+    p_static = 1000.0 * G * h0  # at the interface, below still water
+    for x in (10, 15, 20):
+        a, b = pr.get(f"P{x}_above"), pr.get(f"P{x}_below")
+        if a is None or b is None:
+            continue
+        dyn = np.nanmax(np.abs(0.5 * (a + b) - p_static))
+        diff = np.nanmax(np.abs(a - b))
+        print(f"| {x} | {dyn:.0f} | {diff:.0f} | {diff / dyn:.1%} |")
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    ax.plot(dist, crest / hi, "o-", ms=3, label="ispher, H/H_i (H_i = paddle target)")
+    ax.plot(dist, crest / h_first, "s-", ms=3, label="ispher, H/H at the first gauge")
+    xx = np.linspace(0, dist.max(), 200)
+    ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=h_p, kp=zone.permeability), "k--",
+            label="Packwood & Peregrine (1980), as the thesis reads it")
+    ax.plot([36.0], [0.672], "r^", label="thesis SPH at 36 m")
+    ax.set_xlabel("distance travelled over the porous bed (m)")
+    ax.set_ylabel("H / H_i")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    path = Path(args.fig_dir or out) / "porous_bed_attenuation.png"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    print(f"wrote {path}")
+
+
+def darcy(_args):
+    sys.path.insert(0, str(ROOT / "tests"))
+    from test_porous import column_speeds, darcy_column
+    from ispher.case import case_from_dict
+
+    for d0 in (0.01, 0.005):
+        rows = column_speeds(case_from_dict(darcy_column(d0=d0), source="<column>"))
+        late = rows[rows[:, 0] > 0.05]
+        ratio = late[:, 1] / late[:, 2]
+        print(f"D0 = {d0} m: {len(rows)} steps; measured / Darcy-Forchheimer speed over t > 0.05 s: "
+              f"{ratio.min():.4f} ... {ratio.max():.4f} (mean {ratio.mean():.4f}); speed {late[-1, 1]:.4f} m/s")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    what = ap.add_mutually_exclusive_group(required=True)
+    what.add_argument("--liu", action="store_true")
+    what.add_argument("--bed", action="store_true")
+    what.add_argument("--darcy", action="store_true")
+    ap.add_argument("--out", default=None)
+    ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--no-run", action="store_true")
+    ap.add_argument("--fig-dir", default=None)
+    args = ap.parse_args()
+    (liu if args.liu else bed if args.bed else darcy)(args)
+
+
+if __name__ == "__main__":
+    main()
