@@ -133,7 +133,8 @@ def test_the_issue_6_splash_particle_is_not_driven_by_its_own_stress():
     # the fluid the neighbours belong to, kept outside the splash particle's support (2.6 D0)
     i, j = np.meshgrid(np.arange(-2, 9), np.arange(-8, 2), indexing="ij")
     block = np.c_[i.ravel(), j.ravel() + 0.5].astype(float)
-    keep = (np.hypot(*block.T) > 2.7) & (np.min(np.hypot(*(block[:, None] - rel[None]).transpose(2, 0, 1)), axis=1) > 0.7)
+    to_rel = np.hypot(*(block[:, None] - rel[None]).transpose(2, 0, 1))
+    keep = (np.hypot(*block.T) > 2.7) & (to_rel.min(axis=1) > 0.7)
     x = np.r_[block[keep], rel, [[0.0, 0.0]]] * D0
     offsets, indices = build_neighbour_list(x, len(x), 2.0 * H)
     a = len(x) - 1

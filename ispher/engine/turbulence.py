@@ -202,7 +202,8 @@ def sps_acceleration(x, u, volume, n_fluid, n_centre, offsets, indices, h, norm,
 
     ``tau_ij / rho = 2 nu_T S_ij - (2/3) k delta_ij``, ``nu_T = (cs X)^2 |S|``,
     ``k = ci X^2 |S|^2``, ``X = mixing_length``. See the module docstring for the
-    discretisation (corrected strain rate, its adjoint symmetric divergence). Returns the (n_fluid, 2) acceleration and the largest ``nu_T`` of the fluid
+    discretisation (corrected strain rate, its adjoint symmetric divergence). Returns the
+    (n_fluid, 2) acceleration and the largest ``nu_T`` of the fluid
     particles (for the viscous time-step limit, thesis 3.18 with ``nu + nu_T``).
     """
     factors = corrected_kernel_factors(x, volume, n_centre, offsets, indices, h, norm)
