@@ -2,9 +2,11 @@
 # against a porous block of crushed rock; free-surface profiles at t = 0.35, 0.75, 1.15, 1.55,
 # 1.95 s against the laboratory data (../shared/reference/liu1999_porous_dambreak_olaflow, via
 # olaFlow's tutorial CR35_dambreak; python tools/validate_porous.py --liu).
-# Set-up as olaFlow encodes it: tank 0.89 m x 0.58 m; reservoir 0 < x < 0.2945 m filled to
-# 0.35335 m and 0.0229 m of water downstream (the data's t = 0 profile, b1.dat); block
-# 0.30 <= x <= 0.59 m, full height, D50 = 15.9 mm, n = 0.49.
+# Set-up as olaFlow encodes it: tank 0.89 m x 0.58 m; block 0.30 <= x <= 0.59 m, full height,
+# D50 = 15.9 mm, n = 0.49; the data's t = 0 profile (b1.dat) has the reservoir 0 < x < 0.2945 m
+# filled to 0.35335 m and 0.0229 m of water downstream. Rounded here to whole particle rows
+# (D0 = 5 mm): reservoir 0.295 m x 0.355 m, downstream layer 0.025 m (olaFlow's setFields value);
+# a block edge between lattice rows put particles 0.6 D0 apart, shot off at 0.5 m/s.
 # K_p and C_f are NOT calibrated: they follow from D50 and n by McDougal et al. (1993) and
 # Arbhabhirama & Dinoy (1973), the thesis's laws (1.54e-7 m^2, 0.66); olaFlow used its own
 # coefficients (a = 50, b = 2, calibrated by Jensen et al. 2014). D0 = 5 mm (our choice).
@@ -16,8 +18,8 @@ particles:
 geometry:
   tank: {length: 0.89, height: 0.58}
   fluid_blocks:
-    - {name: reservoir, origin: [0.0, 0.0], size: [0.2945, 0.35335]}
-    - {name: downstream, origin: [0.2945, 0.0], size: [0.5955, 0.0229]}
+    - {name: reservoir, origin: [0.0, 0.0], size: [0.295, 0.355]}
+    - {name: downstream, origin: [0.295, 0.0], size: [0.595, 0.025]}
 porous:
   zones:
     - {name: rock, polygon: [[0.30, 0.0], [0.59, 0.0], [0.59, 0.58], [0.30, 0.58]], porosity: 0.49, d50: 0.0159}

@@ -217,3 +217,26 @@ def test_darcy_forchheimer_column_within_5_percent():
     quad = z.cf * z.porosity / np.sqrt(z.permeability) * u * u
     assert 0.3 < quad / forchheimer_gradient(u, permeability=z.permeability, cf=z.cf, porosity=z.porosity,
                                              viscosity=1e-6) < 0.7
+
+
+@pytest.mark.parametrize("name", ["porous_bed", "submerged_breakwater", "porous_dam_break_liu"])
+def test_porous_cases_run_a_few_steps(name):
+    """A few steps of each porous case: no failure, no crossing, no particle shot off (the
+    porous bed's submerged step corner once gave 1.5 MPa and 1.5 m/s in the second step)."""
+    import math
+
+    from conftest import CASES
+    from ispher.case import load_case
+    from ispher.simulation import Simulation
+
+    case = load_case(CASES / f"{name}.yaml")
+    depth = max(b.size[1] for b in case.geometry.fluid_blocks)
+    dt0 = 0.1 * case.time.cfl * case.particles.spacing / math.sqrt(G * depth)
+    case = load_case(CASES / f"{name}.yaml", overrides=["output.format=none", f"time.end={4.5 * dt0:.6g}"])
+    sim = Simulation(case, progress=False)
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    P = sim.particles
+    assert res.summary["n_steps"] >= 3 and sim.stepper.wall_crossings == 0
+    assert np.linalg.norm(P.u[:P.n_fluid], axis=1).max() < 0.1
+    assert sim.stepper.porous is not None and np.isfinite(sim.probe_values()).all()

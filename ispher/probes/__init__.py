@@ -33,6 +33,7 @@ dummy particles never change index, so a probe may keep their indices.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -42,6 +43,7 @@ __all__ = ["GaugeProbe", "ForceProbe", "RunupProbe", "FluidPressureProbe", "buil
            "bed_elevation"]
 
 
+@functools.lru_cache(maxsize=8)
 def column_kernel(h: float, n: int = 4001) -> tuple[np.ndarray, np.ndarray]:
     """Table ``(s, w1(s))`` on ``s in [0, 2h]`` of the 2D cubic spline integrated over y.
 
@@ -54,7 +56,9 @@ def column_kernel(h: float, n: int = 4001) -> tuple[np.ndarray, np.ndarray]:
     y = (np.arange(n) + 0.5) * (2.0 * h / n)
     q = np.hypot(s[:, None], y[None, :]) / h
     W = norm * np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
-    return s, 2.0 * W.sum(axis=1) * (2.0 * h / n)
+    w1 = 2.0 * W.sum(axis=1) * (2.0 * h / n)
+    s.flags.writeable = w1.flags.writeable = False  # cached: shared by every gauge of the run
+    return s, w1
 
 
 def bed_elevation(x: float, polylines, x_fluid: np.ndarray, spacing: float) -> float:
