@@ -240,3 +240,22 @@ def test_porous_cases_run_a_few_steps(name):
     assert res.summary["n_steps"] >= 3 and sim.stepper.wall_crossings == 0
     assert np.linalg.norm(P.u[:P.n_fluid], axis=1).max() < 0.1
     assert sim.stepper.porous is not None and np.isfinite(sim.probe_values()).all()
+
+
+def test_fluid_pressure_probe_reads_each_side_of_an_interface():
+    """The pressure-pair probe: exact for a linear field, and one-sided, so a pressure jump at the
+    interface shows as the difference of a pair 1 mm either side of it."""
+    from ispher.geometry.build import build
+
+    case = case_from_dict(tank_case(d0=0.02, porous=_porous(), probes=[
+        {"name": "above", "type": "fluid_pressure", "position": [0.2, 0.201]},
+        {"name": "below", "type": "fluid_pressure", "position": [0.2, 0.199]}]), source="<t>")
+    P, scene = build(case)
+    above, below = scene.probes
+    y = P.x[:, 1]
+    P.p[:] = 1000.0 * G * (0.4 - y) + 30.0 * P.x[:, 0]
+    expect = 1000.0 * G * 0.2 + 30.0 * 0.2
+    assert above.sample(P) == pytest.approx(expect - 1000.0 * G * 0.001, abs=1e-6)
+    assert below.sample(P) == pytest.approx(expect + 1000.0 * G * 0.001, abs=1e-6)
+    P.p[:] = np.where(y < 0.2, 500.0, 0.0)  # a jump at the interface
+    assert below.sample(P) == pytest.approx(500.0) and above.sample(P) == pytest.approx(0.0, abs=1e-9)
