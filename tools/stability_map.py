@@ -11,12 +11,18 @@
    by :class:`ispher.stability.RestMonitor`: pressure against ρ g (H − y) at the bottom and
    at mid-depth, the largest drift from the start (in D0) and speed, particles outside
    the tank, wall crossings.
+3. **Solitary waves**: ``cases/solitary_flat.yaml`` at the coarse D0 = 0.015 m (10 particles
+   over the 0.15 m depth) and ``cases/solitary_violent_slope.yaml`` (H/d = 0.6 breaking on a
+   1:10 slope, 10 particles over the 0.1 m depth), each at α = 0, 0.05 and 1 (C = 0.1), and a
+   Courant ladder ``--violent-cfls`` (0.4 to 10) on the violent case; the tables add the
+   largest gauge and run-up values reached.
 
-The generated text goes between the ``stability-ladder`` and ``stability-hold`` markers of
+The generated text goes between the ``stability-ladder``, ``stability-hold`` and
+``stability-solitary`` markers of
 ``--doc`` (tools/doc_sections.py); the hand-written text around them is kept. Sweep members already complete are
 skipped on a re-run.
 
-    NUMBA_NUM_THREADS=1 python tools/stability_map.py [--skip-hold] [--skip-ladder]
+    NUMBA_NUM_THREADS=1 python tools/stability_map.py [--skip-hold] [--skip-ladder] [--skip-solitary]
 """
 from __future__ import annotations
 
@@ -32,11 +38,13 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 from doc_sections import markdown_table, replace_section  # noqa: E402 (tools/ is on the path)
 DAM = "cases/dam_break_hu_kashiwagi.yaml"
+FLAT = "cases/solitary_flat.yaml"
+VIOLENT = "cases/solitary_violent_slope.yaml"
 TITLE = "# Stability at the extremes"
 
 
-def sweep(out: Path, varies: list[str], sets: list[str], jobs: int) -> str:
-    cmd = [sys.executable, "-m", "ispher", "sweep", DAM, "--out", str(out.relative_to(ROOT)), "--jobs", str(jobs),
+def sweep(out: Path, varies: list[str], sets: list[str], jobs: int, case: str = DAM) -> str:
+    cmd = [sys.executable, "-m", "ispher", "sweep", case, "--out", str(out.relative_to(ROOT)), "--jobs", str(jobs),
            "--quiet"] + [a for v in varies for a in ("--vary", v)] + [a for s in sets for a in ("--set", s)]
     env = {**os.environ, "PYTHONPATH": str(ROOT), "NUMBA_NUM_THREADS": "1"}
     print("$", "python", *cmd[1:], flush=True)
@@ -47,17 +55,24 @@ def sweep(out: Path, varies: list[str], sets: list[str], jobs: int) -> str:
     return "python -m ispher " + " ".join(cmd[3:])
 
 
-def ladder_table(out: Path, keys: list[str]) -> str:
+def ladder_table(out: Path, keys: list[str], probes: tuple[tuple[str, str], ...] = ()) -> str:
+    """One row per sweep member: status, time and step reached, the guard and its message;
+    ``probes``: (probe name, column head) pairs, the probe's largest value up to the end or the
+    failure (summary.json) and the time of it."""
     from ispher.sweep.table import read_sweep_csv
 
-    head = [*keys, "status", "t reached (s)", "steps", "wall (s)", "guard", "message"]
+    head = [*keys, "status", "t reached (s)", "steps", "wall (s)", *(h for _, h in probes), "guard", "message"]
     rows = []
     for row in read_sweep_csv(out / "sweep.csv"):
         s = json.loads((out / row["member"] / "summary.json").read_text())
         reason = (s.get("reason") or "").split(" (at t = ")[0]
         message = reason.split(": ", 1)[1] if ": " in reason else reason
+        peaks = []
+        for name, _ in probes:
+            pr = s.get("probes", {}).get(name) or {}
+            peaks.append(f"{pr['max']:.4f} at {pr['t_at_max']:.2f} s" if pr.get("max") is not None else "–")
         rows.append([*(row[k] for k in keys), s["status"], f"{s['t_end']:.3f}", s["n_steps"],
-                     f"{s['wall_time_s']:.1f}", s.get("guard") or "–", message or "–"])
+                     f"{s['wall_time_s']:.1f}", *peaks, s.get("guard") or "–", message or "–"])
     return markdown_table(head, rows)
 
 
@@ -102,6 +117,11 @@ def main(argv=None) -> None:
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--skip-ladder", action="store_true")
     ap.add_argument("--skip-hold", action="store_true")
+    ap.add_argument("--skip-solitary", action="store_true")
+    ap.add_argument("--solitary-alphas", default="0,0.05,1")
+    ap.add_argument("--flat-spacing", default="0.015", help="D0 of the coarse flat-bed solitary wave (0.15 m / 10)")
+    ap.add_argument("--violent-cfls", default="0.4,1,2,3,4,8,10",
+                    help="Courant ladder on the violent slope case (C = 0.1 is its alpha = 0.05 member)")
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "stability")
     ap.add_argument("--doc", type=Path, default=ROOT / "docs" / "stability.md")
     args = ap.parse_args(argv)
@@ -123,6 +143,24 @@ def main(argv=None) -> None:
         parts += [f"### Coarse resolution (dam break, D0 = {args.coarse_spacing} m: 10 particles over the 0.12 m "
                   "column, C = 0.1)", "", "```bash", cmd, "```", "", ladder_table(out, ["ppe.alpha"]), ""]
         replace_section(args.doc, "stability-ladder", "\n".join(parts), title=TITLE)
+    if not args.skip_solitary:
+        base = ["output.format=none"]
+        out = args.out / "solitary_flat"
+        cmd = sweep(out, [f"ppe.alpha={args.solitary_alphas}"], [*base, f"particles.spacing={args.flat_spacing}"],
+                    args.jobs, FLAT)
+        parts = [stamp, "", f"### Solitary wave on a flat bed (A/d = 0.2, D0 = {args.flat_spacing} m: 10 particles "
+                 "over the 0.15 m depth, C = 0.1, to 1.4 s)", "", "```bash", cmd, "```", "",
+                 ladder_table(out, ["ppe.alpha"], (("G0", "G0 max (m)"), ("G10", "G10 max (m)"))), ""]
+        violent = (("R", "run-up R max (m)"), ("G_toe", "G_toe max (m)"))
+        out = args.out / "violent_alpha"
+        cmd = sweep(out, [f"ppe.alpha={args.solitary_alphas}"], base, args.jobs, VIOLENT)
+        parts += ["### Violent solitary wave on a 1:10 slope (H/d = 0.6, d = 0.1 m, D0 = 0.01 m, C = 0.1, to 3 s)",
+                  "", "```bash", cmd, "```", "", ladder_table(out, ["ppe.alpha"], violent), ""]
+        out = args.out / "violent_courant"
+        cmd = sweep(out, [f"time.cfl={args.violent_cfls}"], base, args.jobs, VIOLENT)
+        parts += ["### Courant ladder (violent solitary wave on a 1:10 slope, α = 0.05)", "", "```bash", cmd, "```",
+                  "", ladder_table(out, ["time.cfl"], violent), ""]
+        replace_section(args.doc, "stability-solitary", "\n".join(parts), title=TITLE)
     if not args.skip_hold:
         parts = [stamp, "", "### Hydrostatic hold", ""]
         for d0 in (float(x) for x in args.hold_spacings.split(",")):
