@@ -7,6 +7,10 @@
 - A coarse tank (10 particles over the depth) held at rest: pressure within 2 % of rho g (H - y)
   at the bottom and mid-depth (the hydrostatic acceptance of tests/test_hydrostatic.py), speed
   under 1 % of sqrt(g H), drift under a tenth of D0, no particle outside the tank or through a wall.
+- The violent solitary wave (cases/solitary_violent_slope.yaml: H/d = 0.6 on a 1:10 slope, 10
+  particles over the depth) at alpha = 0 and alpha = 1 to 0.8 s: reaches the end, the crest
+  arrives at the toe on time and at full height; at a large Courant number it stops on a guard
+  (exit 1, status failed, finite probes).
 """
 import json
 import math
@@ -84,3 +88,50 @@ def test_rest_monitor_sees_drift_and_leaks(make_tank):
     assert s.drift_max_d0 == pytest.approx(max(0.5, np.linalg.norm([-0.01, 0.2] - start5) / 0.04))
     P.x[np.flatnonzero(P.x[:P.n_fluid, 0] < 0)[0]] = [0.02, 0.3]
     assert monitor.sample(sim).n_outside == 0
+
+
+# --------------------------------------------------------------------------- solitary waves
+VIOLENT = CASES / "solitary_violent_slope.yaml"  # H/d = 0.6 on a 1:10 slope, 10 particles over d = 0.1 m
+
+
+def run_violent(tmp_path, *sets, timeout=120):
+    out = tmp_path / "run"
+    r = subprocess.run([sys.executable, "-m", "ispher", "run", str(VIOLENT), "--out", str(out), "--quiet",
+                        "--set", "output.format=none", *(a for s in sets for a in ("--set", s))],
+                       capture_output=True, text=True, timeout=timeout, cwd=ROOT)
+    return r, out, json.loads((out / "summary.json").read_text())
+
+
+@pytest.mark.parametrize("alpha", [0, 1])
+def test_violent_solitary_wave_at_pure_source_terms(tmp_path, alpha):
+    """H/d = 0.6 at 10 particles over the depth, alpha = 0 and 1, to 0.8 s (the crest has passed
+    the toe of the slope and is shoaling): the run reaches the end, nothing crosses a wall, the
+    probes stay finite, and the crest reaches the toe at about its speed sqrt(g (d + H)) with its
+    height (measured over 3 s: G_toe max 0.068 m at alpha = 0, 0.075 m at alpha = 1, at 0.54-0.55 s;
+    docs/stability.md)."""
+    H, d, c = 0.06, 0.1, math.sqrt(9.81 * 0.16)
+    r, out, s = run_violent(tmp_path, f"ppe.alpha={alpha}", "time.end=0.8")
+    assert r.returncode == 0 and s["status"] == "ok", s.get("reason")
+    assert s["t_end"] == pytest.approx(0.8) and s["wall_crossings"] == 0
+    probes = probes_rows(out / "probes.csv")
+    assert all(np.isfinite(v).all() for v in probes.values())
+    toe = s["probes"]["G_toe"]
+    assert 0.9 * H < toe["max"] < 1.5 * H, toe
+    assert toe["t_at_max"] == pytest.approx((1.3 - 0.6) / c, abs=0.1), toe  # crest at x = 0.6 m, toe at 1.3 m
+    assert s["probes"]["R"]["max"] < 0.01  # no run-up yet: the shoreline is 1 m further on
+
+
+def test_violent_solitary_wave_at_large_courant_number_stops_on_a_guard(tmp_path):
+    """Up the ladder C = 4, 8, 10 until the violent case fails (measured: C = 3 reaches 3 s, C = 4
+    stops at 0.55 s on left_domain, a particle pushed through the flat bed under the crest)."""
+    for cfl in (4, 8, 10):
+        r, out, s = run_violent(tmp_path, f"time.cfl={cfl}", "time.end=1.0")
+        if s["status"] != "ok":
+            break
+    assert s["status"] == "failed", "no Courant number up to 10 made the violent solitary wave fail"
+    assert r.returncode == 1, r.stderr
+    assert s["guard"] in GUARDS and s["guard"] != "non_finite", s["reason"]  # caught before any NaN
+    assert f"ispher: run failed: {s['guard']}: " in r.stderr and "time.cfl" in r.stderr  # what to try
+    assert s["reason"].startswith(f"{s['guard']}: ") and s["t_end"] < 1.0
+    probes = probes_rows(out / "probes.csv")
+    assert probes["t"][-1] == pytest.approx(s["t_end"]) and all(np.isfinite(v).all() for v in probes.values())
