@@ -50,7 +50,7 @@ def plot_run(out_dir: str | os.PathLike) -> list[Path]:
         _draw_reference(ax, probe.reference)
         ax.set_xlabel("t (s)")
         ax.set_ylabel(PROBE_UNITS.get(probe.type, probe.type))
-        ax.set_title(f"probe {probe.name} at ({probe.position[0]:g}, {probe.position[1]:g}) m")
+        ax.set_title(f"probe {probe.name} {_where(probe)}")
         ax.grid(alpha=0.3)
         ax.legend(loc="best", fontsize="small")
         written.append(_save(fig, plots / f"probe_{probe.name}.png"))
@@ -68,6 +68,17 @@ def plot_run(out_dir: str | os.PathLike) -> list[Path]:
     fig.suptitle(f"{case.name}: density and divergence errors of the interior particles")
     written.append(_save(fig, plots / "diagnostics.png"))
     return written
+
+
+def _where(probe) -> str:
+    """Where a probe measures, for its plot's title (each type has its own placing key)."""
+    if probe.position is not None:
+        return f"at ({probe.position[0]:g}, {probe.position[1]:g}) m"
+    if probe.x is not None:
+        return f"(gauge) at x = {probe.x:g} m"
+    if probe.wall is not None:
+        return f"({probe.type}) on wall {probe.wall!r}"
+    return f"({probe.type})"
 
 
 def _draw_reference(ax, ref) -> None:

@@ -109,3 +109,28 @@ def test_reference_csv_may_start_with_comment_lines(tmp_path):
     case = load_case(write_case(tmp_path, reference={"csv": "data/bottom.csv"}, csv=csv))
     data = read_probes_csv(case.probes[0].reference.csv)
     np.testing.assert_array_equal(data["value"], [3924.0, 3900.0])
+
+
+def test_plot_titles_every_probe_type(tmp_path):
+    """Gauge, force, run-up and fluid-pressure probes have no wall point: their plots are titled by
+    what places them (this crashed on the first gauge)."""
+    from ispher.plot import plot_run
+    from ispher.simulation import Simulation
+
+    data = tank_case(d0=0.04, end=0.02, probes=[
+        {"name": "bottom", "position": [0.2, 0.0]},
+        {"name": "G", "type": "gauge", "x": 0.2, "datum": 0.4},
+        {"name": "F", "type": "force", "wall": "tank"},
+        {"name": "R", "type": "runup", "wall": "tank"},
+        {"name": "P_mid", "type": "fluid_pressure", "position": [0.2, 0.2]}])
+    case = load_case(_write(tmp_path, data))
+    assert Simulation(case, out_dir=tmp_path / "out", progress=False).run().status == "ok"
+    written = plot_run(tmp_path / "out")
+    assert sorted(p.name for p in written) == sorted(
+        ["probe_bottom.png", "probe_G.png", "probe_F.png", "probe_R.png", "probe_P_mid.png", "diagnostics.png"])
+
+
+def _write(tmp_path, data):
+    f = tmp_path / "case.yaml"
+    f.write_text(yaml.safe_dump(data))
+    return f

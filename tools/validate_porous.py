@@ -4,6 +4,7 @@ the Darcy-Forchheimer column.
     python tools/validate_porous.py --liu  [--out out/porous_liu] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_porous.py --bed  [--out out/porous_bed] [--set ...] [--no-run]
     python tools/validate_porous.py --darcy
+    python tools/validate_porous.py --breakwater [--out out/porous_breakwater] [--set ...] [--no-run]
 
 ``--liu`` runs cases/porous_dam_break_liu.yaml (gauges every 2 cm) and compares the
 free-surface profile at t = 0.35, 0.75, 1.15, 1.55, 1.95 s with the laboratory profiles
@@ -13,7 +14,10 @@ the crest height H(x) / H_i with Packwood & Peregrine (1980) as the thesis reads
 (FORMULAS.md: H/H_i = 1/(1 + C_s H_i x / h0^2), C_s = 0.4 K_h h_p / (C_0 h0)), and the pressure
 pairs 1 mm either side of the interface (difference over the local peak dynamic pressure,
 goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
-measured speed against the Darcy-Forchheimer law. K_p and C_f come from d50 and n by the
+measured speed against the Darcy-Forchheimer law. ``--breakwater`` runs
+cases/submerged_breakwater.yaml and plots the free surface at WG1 and WG2 (no measured series
+is in ../shared/reference: the plot is ispher's alone) and the pressure pair across the
+breakwater's weather face. K_p and C_f come from d50 and n by the
 thesis's laws in every case: nothing is fitted to the data compared with.
 """
 from __future__ import annotations
@@ -156,6 +160,38 @@ def bed(args):
     print(f"wrote {path}")
 
 
+def breakwater(args):
+    out = Path(args.out or "out/porous_breakwater")
+    if not args.no_run:
+        run(ROOT / "cases" / "submerged_breakwater.yaml", out, args.set)
+    r = load_run(out)
+    s, pr = r["summary"], r["probes"]
+    print(f"status {s.get('status')}, {s.get('n_fluid')} fluid particles, {s.get('n_steps')} steps to "
+          f"{s.get('t_end')} s, {s.get('wall_time_s', float('nan')):.0f} s wall")
+    t = pr["t"]
+    for g in ("WG1", "WG2"):
+        k = int(np.nanargmax(pr[g]))
+        print(f"{g}: crest {pr[g][k]:.4f} m at {t[k]:.3f} s, trough after it {np.nanmin(pr[g][k:]):.4f} m")
+    a, b = pr["P_front"], pr["P_front_in"]
+    dyn = np.nanmax(np.abs(0.5 * (a + b) - 1000.0 * G * (0.106 - 0.03)))
+    print(f"pressure pair across the weather face: max |difference| {np.nanmax(np.abs(a - b)):.0f} Pa, "
+          f"{np.nanmax(np.abs(a - b)) / dyn:.1%} of the peak dynamic pressure {dyn:.0f} Pa")
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4))
+    for g in ("WG1", "WG2"):
+        ax.plot(t, pr[g], label=f"{g}")
+    ax.set_xlabel("t (s), from the paddle's start")
+    ax.set_ylabel("eta (m)")
+    ax.set_title("submerged porous breakwater: free surface 1.8 m before (WG1) and after (WG2) it", fontsize=9)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = Path(args.fig_dir or out) / "breakwater_gauges.png"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    print(f"wrote {path}")
+
+
 def darcy(_args):
     sys.path.insert(0, str(ROOT / "tests"))
     from test_porous import column_speeds, darcy_column
@@ -175,12 +211,13 @@ def main():
     what.add_argument("--liu", action="store_true")
     what.add_argument("--bed", action="store_true")
     what.add_argument("--darcy", action="store_true")
+    what.add_argument("--breakwater", action="store_true")
     ap.add_argument("--out", default=None)
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--no-run", action="store_true")
     ap.add_argument("--fig-dir", default=None)
     args = ap.parse_args()
-    (liu if args.liu else bed if args.bed else darcy)(args)
+    (liu if args.liu else bed if args.bed else breakwater if args.breakwater else darcy)(args)
 
 
 if __name__ == "__main__":
