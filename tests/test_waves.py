@@ -103,6 +103,56 @@ def test_damping_factor():
     np.testing.assert_allclose(u[:, 0], [0.0, 1.0 - math.exp(-1.0), 1.0])
 
 
+def test_sponge_rate_profile_and_dt_independence():
+    """The sponge (Israeli & Orszag 1981): rate 0 at the entry with zero slope, rising
+    smoothly to sigma_max at the end wall; the damping over a time does not depend on dt."""
+    from ispher.waves.absorbing import AbsorbingZones, damping_rate
+
+    L, smax = 3.0, 5.0
+    s = np.linspace(0.0, L, 3001)
+    sig = damping_rate(s, length=L, sigma_max=smax, power=2.0)
+    assert sig[0] == 0.0 and math.isclose(sig[-1], smax)
+    assert np.all(np.diff(sig) >= 0.0)
+    slope = np.gradient(sig, s)
+    assert abs(slope[0]) < 1e-2 * smax / L  # no kink at the entry
+    assert np.abs(np.diff(slope)).max() < 1e-2 * smax / L  # smooth: no jump in the slope
+    assert damping_rate(np.array([-0.1, L + 0.1]), length=L, sigma_max=smax).tolist() == [0.0, 0.0]
+
+    class Zone:
+        side, length, form, sigma_max, power, beta, period = "right", L, "sponge", smax, 2.0, 2.0, None
+    z = AbsorbingZones([Zone()], 0.0, 6.0)  # zone [3, 6]
+    x = np.array([[2.0, 0.1], [3.0, 0.1], [4.5, 0.1], [6.0, 0.1]])
+    expect = np.exp(-np.array([0.0, 0.0, smax / 4.0, smax]) * 0.2)  # 0.2 s of damping
+    for dt, n in ((2e-3, 100), (5e-4, 400), (0.2, 1)):
+        u = np.ones((4, 2))
+        for _ in range(n):
+            z.damp(x, u, dt)
+        np.testing.assert_allclose(u[:, 0], expect, rtol=1e-12)
+        np.testing.assert_allclose(u[:, 1], expect, rtol=1e-12)
+
+
+def test_sponge_keys_validated():
+    data = flat_case()
+    data["waves"]["absorbing"] = [{"side": "right", "length": 1.0, "form": "sponge", "period": 0.3,
+                                   "beta": 3.0}]
+    probs = problems(data)
+    one(probs, "waves.absorbing[0].sigma_max", "needs the damping rate")
+    one(probs, "waves.absorbing[0].period = 0.3", "belongs to form 'thesis'")
+    one(probs, "waves.absorbing[0].beta = 3.0", "belongs to form 'thesis'")
+    data["waves"]["absorbing"] = [{"side": "right", "length": 1.0, "sigma_max": 5.0, "power": 3}]
+    probs = problems(data)
+    one(probs, "waves.absorbing[0].sigma_max = 5.0", "belongs to form 'sponge'")
+    one(probs, "waves.absorbing[0].power = 3", "belongs to form 'sponge'")
+    data["waves"]["absorbing"] = [{"side": "right", "length": 1.0, "form": "sponge", "sigma_max": -1.0,
+                                   "power": 0.5}]
+    probs = problems(data)
+    one(probs, "waves.absorbing[0].sigma_max")
+    one(probs, "waves.absorbing[0].power")
+    data["waves"]["absorbing"] = [{"side": "right", "length": 1.0, "form": "sponge", "sigma_max": 5.0}]
+    z = case_from_dict(data, source="<t>").waves.absorbing[0]
+    assert (z.form, z.sigma_max, z.power) == ("sponge", 5.0, 2.0)
+
+
 def test_goring_motion_law():
     from ispher.waves.paddle import GoringMotion
     from ispher.waves.solitary import celerity

@@ -493,10 +493,13 @@ class Solitary(_Model):
 
 
 class Absorbing(_Model):
-    """Absorbing (damping) zone at one end of the domain (thesis 3.27-3.28; Larsen & Dancy 1983).
+    """Absorbing (damping) zone at one end of the domain.
 
-    Every step, fluid velocities in the zone are multiplied by
-    f = 1 - exp(-beta (L_d - s)), s the distance into the zone from its start line.
+    ``form: thesis`` (thesis 3.27-3.28; Larsen & Dancy 1983): every step, fluid velocities
+    in the zone are multiplied by f = 1 - exp(-beta (L_d - s)), s the distance into the
+    zone from its start line. ``form: sponge`` (Israeli & Orszag 1981 sponge layer): the
+    velocity relaxes to 0 at the rate sigma(s) = sigma_max (s/L_d)^power, u <- u
+    exp(-sigma dt), the same damping per second whatever dt.
     """
 
     side: Literal["left", "right"] = _field(
@@ -509,8 +512,20 @@ class Absorbing(_Model):
     period: PositiveReal | None = _field(
         None, "null: multiply by f every time step (thesis 3.27 as written; the damping then "
         "depends on dt). A time T: multiply by f^(dt/T), the thesis's factor once per T "
-        "seconds whatever the step (a departure from the thesis).", unit="s",
-        allowed="> 0 or null")
+        "seconds whatever the step (a departure from the thesis). Only with form: thesis.",
+        unit="s", allowed="> 0 or null")
+    form: Literal["thesis", "sponge"] = _field(
+        "thesis", "'thesis': the factor f of eq. 3.28 (keys beta, period). 'sponge': a damping "
+        "rate sigma(s) = sigma_max (s/L_d)^power rising from 0 at the zone's start line, "
+        "u <- u exp(-sigma(s) dt) (Israeli & Orszag 1981; keys sigma_max, power). A long "
+        "wave of speed c keeps exp(-sigma_max L_d / ((power + 1) c)) of its height over the "
+        "round trip through the zone.")
+    sigma_max: PositiveReal | None = _field(
+        None, "Damping rate at the zone's far end (form: sponge; required there).",
+        unit="1/s", allowed="> 0 (form: sponge) or null")
+    power: Real = _field(
+        2.0, "Exponent of the sponge's rate profile sigma_max (s/L_d)^power (form: sponge); "
+        "2 or more starts the rate with zero slope at the entry.", ge=1.0, le=10.0)
 
 
 class Goring(_Model):
@@ -1095,6 +1110,23 @@ def _wave_problems(waves: Waves, geometry: Geometry | None, walls: _Walls | None
             out.append((loc + ("side",), f"= {zone.side!r}: a second zone on that side (also "
                         f"waves.absorbing[{sides[zone.side]}]); give one zone per side"))
         sides.setdefault(zone.side, i)
+        if zone.form == "sponge":
+            if zone.sigma_max is None:
+                out.append((loc + ("sigma_max",), "= None: form 'sponge' needs the damping rate "
+                            "sigma_max (1/s) at the zone's far end, e.g. 5.0"))
+            if zone.period is not None:
+                out.append((loc + ("period",), f"= {zone.period!r}: period belongs to form "
+                            "'thesis' (f^(dt/T)); form 'sponge' is already a rate (sigma_max)"))
+            if "beta" in zone.model_fields_set:
+                out.append((loc + ("beta",), f"= {zone.beta!r}: beta belongs to form 'thesis' "
+                            "(eq. 3.28); form 'sponge' takes sigma_max and power"))
+        else:
+            if zone.sigma_max is not None:
+                out.append((loc + ("sigma_max",), f"= {zone.sigma_max!r}: sigma_max belongs to "
+                            "form 'sponge'; set form: sponge or drop it"))
+            if "power" in zone.model_fields_set:
+                out.append((loc + ("power",), f"= {zone.power!r}: power belongs to form "
+                            "'sponge'; set form: sponge or drop it"))
         if walls:
             xs = np.concatenate([P[:, 0] for _, _, P in walls])
             if zone.length >= xs.max() - xs.min():
