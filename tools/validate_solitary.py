@@ -9,8 +9,11 @@ G2..G10 (2 d .. 10 d from the initial crest; sub-sample parabola at the peak) gi
 celerity by a least-squares fit, compared with c = sqrt(g (d + A)) (thesis 3.24; goal
 within 2 %); the crest height at G10 against A and against G2 (goal: loss under 5 %).
 ``--reflection`` runs cases/solitary_absorbing.yaml (a longer channel, G_ref 8 d before
-the zone) and reports the largest elevation at G_ref after the incident wave has gone
-(k c (t - t_crest) > 3) over the incident crest height (goal under 5 %); ``--baseline``
+the zone) and reports, after the incident wave has gone (k c (t - t_crest) > 3), the
+reflected crest at G_ref (the record minus its running mean over twice the wave's
+duration, 12/(kc)) over the incident crest height (goal under 5 %), and the largest raw
+elevation, which also holds the closed tank's rise of level (the wave's volume 2A/k over
+the tank length, printed) and so cannot go below it; ``--baseline``
 runs the same without the absorbing zone (the end wall reflects). ``--paddle``: the wave made by Goring's piston law, its height
 at the gauge 5 d from the paddle against the target A (goal within 5 %) and its shape
 against sech^2. Writes PNGs into --out. Nothing here is tuned to pass.
@@ -101,7 +104,7 @@ def flat(args, out):
 
 def reflection(args, out, baseline):
     from ispher.case import load_case
-    from ispher.waves.gauges import crest, reflected_height
+    from ispher.waves.gauges import crest, reflected_crest, reflected_height
     from ispher.waves.solitary import celerity, wave_number
 
     case_file = ROOT / "cases" / "solitary_absorbing.yaml"
@@ -119,11 +122,36 @@ def reflection(args, out, baseline):
     tc, hc = crest(t, eta, t_max=t_inc + 1.5 / (k * c))
     # after the incident wave: its elevation has fallen to 1 % of A (k c |t - tc| = 3)
     hr = reflected_height(t, eta, t_incident=tc, t_after=3.0 / (k * c))
+    # the reflected crest above the slowly rising level (window: twice the wave's duration 6/(kc))
+    window = 12.0 / (k * c)
+    hw, tw = reflected_crest(t, eta, t_incident=tc, t_after=3.0 / (k * c), window=window)
+    from ispher.case.schema import wall_polylines
+
+    xs = np.concatenate([pts[:, 0] for _, pts in wall_polylines(case)])
+    tank = float(xs.max() - xs.min())
+    rise = 2.0 * A / k / tank  # the wave's volume 2A/k spread over the closed tank
+    c0 = math.sqrt(g * d)
+    x_far = float(xs.max()) if sol.direction == "right" else float(xs.min())
+    t_echo = tc + 2.0 * abs(x_far - ref.x) / c0 + 3.0 / (k * c)  # the end wall's echo has passed
+
+    def describe(z):
+        if z.form == "sponge":
+            return f"{z.side} L = {z.length} m sponge sigma_max = {z.sigma_max} 1/s power = {z.power}"
+        return (f"{z.side} L = {z.length} m thesis beta = {z.beta} 1/m" +
+                (f" period = {z.period} s" if z.period is not None else " every step"))
     what = "no absorbing zone (end wall)" if baseline else "absorbing zone " + ", ".join(
-        f"{z.side} L = {z.length} m beta = {z.beta} 1/m" for z in case.waves.absorbing)
-    print(f"status {s['status']}  steps {s['n_steps']}  wall {s['wall_time_s']:.1f} s  t_end {s['t_end']:.3f} s")
-    print(f"reflection at G_ref (x = {ref.x} m), {what}: incident {hc:.5f} m at {tc:.3f} s, largest later "
-          f"elevation {hr:.5f} m: {100 * hr / hc:.1f} % of the incident height (goal under 5 %)")
+        describe(z) for z in case.waves.absorbing)
+    print(f"status {s['status']}  steps {s['n_steps']}  wall {s['wall_time_s']:.1f} s  t_end {s['t_end']:.3f} s  "
+          f"fluid {s['n_fluid']}  boundary {s['n_boundary']}")
+    print(f"reflection at G_ref (x = {ref.x} m), {what}: incident crest {hc:.5f} m at {tc:.3f} s")
+    print(f"  reflected crest (above the running mean over {window:.2f} s): {hw:.5f} m at {tw:.3f} s: "
+          f"{100 * hw / hc:.1f} % of the incident height (goal under 5 %)")
+    print(f"  largest later elevation (crest plus the level's rise): {hr:.5f} m: {100 * hr / hc:.1f} %; a closed "
+          f"tank of {tank:.2f} m settles {rise:.5f} m ({100 * rise / hc:.1f} %) above still water once the wave's "
+          f"volume 2A/k is spread over it, which no zone can remove")
+    if t[-1] < t_echo:
+        print(f"  NOTE: the record ends at {t[-1]:.2f} s, before the echo of the end wall at x = {x_far} m can have "
+              f"passed G_ref ({t_echo:.2f} s): reflections from deep in the zone are not in it")
     plot(out / "reflection.png", t, [("G_ref", eta)], [(t, None)], f"reflection, {what}")
 
 

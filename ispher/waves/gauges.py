@@ -39,3 +39,31 @@ def reflected_height(t, eta, *, t_incident: float, t_after: float) -> float:
         raise ValueError(f"the record ends at {t[-1]:g} s, before t_incident + t_after = "
                          f"{t_incident + t_after:g} s: run longer to see the reflection")
     return float(np.nanmax(eta[sel]))
+
+
+def reflected_crest(t, eta, *, t_incident: float, t_after: float, window: float) -> tuple[float, float]:
+    """``(height, time)`` of the largest crest above the slowly varying level, after the
+    incident wave: from ``t_incident + t_after`` on, the record minus its centred running
+    mean over ``window`` seconds (edges padded with the end values).
+
+    In a closed tank a solitary wave's volume M per unit width cannot leave: once absorbed
+    the level rises towards M / L_tank everywhere, and that mass returns from an absorbing
+    zone as a long, low rise. This separates the reflected wave (a crest) from that rise;
+    a crest as long as the window loses about a third of its height to the mean, so take
+    the window at least twice the incident wave's duration."""
+    t, eta = np.asarray(t, float), np.asarray(eta, float)
+    sel = t >= t_incident + t_after
+    if not sel.any():
+        raise ValueError(f"the record ends at {t[-1]:g} s, before t_incident + t_after = "
+                         f"{t_incident + t_after:g} s: run longer to see the reflection")
+    ts, es = t[sel], eta[sel]
+    # running mean on the record's own (variable) sampling: trapezoid integral of eta
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (es[1:] + es[:-1]) * np.diff(ts))])
+    lo = np.clip(ts - 0.5 * window, ts[0], ts[-1])
+    hi = np.clip(ts + 0.5 * window, ts[0], ts[-1])
+    integral = np.interp(hi, ts, cum) - np.interp(lo, ts, cum)
+    # pad with the end values where the window runs past the record
+    integral += es[0] * (lo - (ts - 0.5 * window)) + es[-1] * ((ts + 0.5 * window) - hi)
+    hp = es - integral / window
+    i = int(np.nanargmax(hp))
+    return float(hp[i]), float(ts[i])
