@@ -272,6 +272,36 @@ def test_hydrostatic_force_gauge_and_runup():
     assert -0.02 <= mean["R"] <= 0.0, mean
 
 
+@pytest.mark.parametrize("form", ["sponge", None])
+def test_sponge_takes_the_energy_of_a_wave_entering_it(form):
+    """Coarse (D0 = d/6) solitary wave A/d = 0.2 from x = 0.6 m into a sponge [1.2, 3.0] m
+    (sigma_max = 5 /s, power 2). By t = 1.6 s the crest is 1.5 m into the zone, short of
+    the end wall: a long wave's crest keeps exp(-2 int_0^s sigma ds / c) ~ 7 % of its
+    kinetic energy there, but the wave is 2.3 m long and its tail and the start's
+    left-going part are still outside. Measured: 0.35 of the initial kinetic energy with
+    the zone, 0.75 without (what that one has lost is the front reaching the wall).
+    Tolerances are loose: the check is that the zone takes the energy, not its rate."""
+    from ispher.simulation import Simulation
+
+    extra = {}
+    if form:
+        extra = {"form": "sponge", "sigma_max": 5.0}
+    data = flat_case(d0=0.025, crest_x=0.6, end=1.6, probes=[])
+    data["waves"]["absorbing"] = [{"side": "right", "length": 1.8, **extra}] if form else []
+    sim = Simulation(case_from_dict(data, source="<t>"), progress=False)
+    P = sim.particles
+    nf = P.n_fluid
+    ke0 = 0.5 * float(np.sum(P.mass[:nf] * np.einsum("ij,ij->i", P.u[:nf], P.u[:nf])))
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    ke = 0.5 * float(np.sum(P.mass[:nf] * np.einsum("ij,ij->i", P.u[:nf], P.u[:nf])))
+    ratio = ke / ke0
+    if form:
+        assert ratio < 0.45, ratio
+    else:
+        assert ratio > 0.6, ratio
+
+
 @pytest.fixture(scope="module")
 def coarse_solitary():
     from ispher.simulation import Simulation

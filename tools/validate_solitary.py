@@ -102,9 +102,22 @@ def flat(args, out):
     return case, rows
 
 
+def extended(case, length):
+    """--set overrides that lengthen the tank (and the fluid blocks reaching its far end) to ``length``."""
+    tank = case.geometry.tank
+    if tank is None:
+        raise SystemExit("--reflection needs a case with geometry.tank (the reference run lengthens it)")
+    sets = [f"geometry.tank.length={length!r}"]
+    for i, b in enumerate(case.geometry.fluid_blocks):
+        if abs(b.origin[0] + b.size[0] - tank.length) < 1e-9:
+            sets.append(f"geometry.fluid_blocks.{i}.size=[{length - b.origin[0]!r},{b.size[1]!r}]")
+    return sets
+
+
 def reflection(args, out, baseline):
     from ispher.case import load_case
-    from ispher.waves.gauges import crest, reflected_crest, reflected_height
+    from ispher.case.schema import wall_polylines
+    from ispher.waves.gauges import crest, reflected_crest, reflected_height, smooth
     from ispher.waves.solitary import celerity, wave_number
 
     case_file = ROOT / "cases" / "solitary_absorbing.yaml"
@@ -113,26 +126,51 @@ def reflection(args, out, baseline):
     sol = case.waves.solitary
     A, d, g = sol.amplitude, sol.depth, float(np.linalg.norm(case.fluid.gravity))
     c, k = celerity(A, d, g), wave_number(A, d)
+    c0 = math.sqrt(g * d)
     ref = next(p for p in case.probes if p.name == "G_ref")
     t_inc = (ref.x - sol.crest_x) / c
-    if not args.no_run:
-        run(case_file, out, sets)
-    s, data = load(out)
-    t, eta = data["t"], data["G_ref"]
-    tc, hc = crest(t, eta, t_max=t_inc + 1.5 / (k * c))
-    # after the incident wave: its elevation has fallen to 1 % of A (k c |t - tc| = 3)
-    hr = reflected_height(t, eta, t_incident=tc, t_after=3.0 / (k * c))
-    # the reflected crest above the slowly rising level (window: twice the wave's duration 6/(kc))
-    window = 12.0 / (k * c)
-    hw, tw = reflected_crest(t, eta, t_incident=tc, t_after=3.0 / (k * c), window=window)
-    from ispher.case.schema import wall_polylines
-
     xs = np.concatenate([pts[:, 0] for _, pts in wall_polylines(case)])
     tank = float(xs.max() - xs.min())
+    x_far = float(xs.max())
+    t_end = case.time.end
+    # the reference: no zone, the tank long enough that its far end's echo reaches G_ref after t_end
+    d0 = case.particles.spacing
+    need = ref.x + c0 * (t_end - t_inc) / 2.0 + 3.0 / k
+    length_ref = math.ceil((need - float(xs.min())) / d0) * d0
+    ref_sets = [x for x in args.set if not x.startswith("waves.absorbing")] + ["waves.absorbing=[]"] + \
+        extended(case, length_ref)
+    ref_out = Path(args.reference) if args.reference else ROOT / "out" / "validate_solitary_reflection_reference"
+    ref_out.mkdir(parents=True, exist_ok=True)
+    if not args.no_run:
+        run(case_file, out, sets)
+    if not (ref_out / "summary.json").exists() or args.rerun_reference:
+        if args.no_run:
+            raise SystemExit(f"no reference run in {ref_out}; run without --no-run")
+        run(case_file, ref_out, ref_sets)
+    s, data = load(out)
+    s_ref, data_ref = load(ref_out)
+    if abs(s_ref["t_end"] - s["t_end"]) > 1e-6:
+        raise SystemExit(f"the reference in {ref_out} ends at {s_ref['t_end']} s, the run at {s['t_end']} s: "
+                         "--rerun-reference")
+    t_raw, eta_raw = data["t"], data["G_ref"]
+    tc_raw, hc_raw = crest(t_raw, eta_raw, t_max=t_inc + 1.5 / (k * c))
+    # the same Gaussian smoothing (sigma 0.5/(kc)) of both records takes the gauge's particle noise
+    sig_t = 0.5 / (k * c)
+    t, eta = smooth(t_raw, eta_raw, sigma=sig_t)
+    _, eta_ref = smooth(t, np.interp(t, data_ref["t"], data_ref["G_ref"]), sigma=sig_t, dt=t[1] - t[0])
+    r = eta - eta_ref  # what the zone (and the end wall behind it) sent back
+    tc, hc = crest(t, eta, t_max=t_inc + 1.5 / (k * c))
+    after = 3.0 / (k * c)  # the incident wave's elevation has fallen to 1 % of A (k c |t - tc| = 3)
+    x0 = min((x_far - z.length for z in case.waves.absorbing if z.side == "right"), default=x_far)
+    t_first = tc + 2.0 * (x0 - ref.x) / c - after  # the earliest a reflection can reach G_ref
+    early = t < t_first
+    window = 12.0 / (k * c)  # twice the wave's duration 6/(kc)
+    hw, tw = reflected_crest(t, r, t_incident=tc, t_after=after, window=window)
+    hr = reflected_height(t, r, t_incident=tc, t_after=after)
+    h_noise = reflected_height(t, eta_ref, t_incident=tc, t_after=after)  # the reference: nothing comes back
+    h_old = reflected_height(t_raw, eta_raw, t_incident=tc_raw, t_after=after)
     rise = 2.0 * A / k / tank  # the wave's volume 2A/k spread over the closed tank
-    c0 = math.sqrt(g * d)
-    x_far = float(xs.max()) if sol.direction == "right" else float(xs.min())
-    t_echo = tc + 2.0 * abs(x_far - ref.x) / c0 + 3.0 / (k * c)  # the end wall's echo has passed
+    t_echo = tc + 2.0 * (x_far - ref.x) / c0 + after  # the end wall's echo has passed G_ref
 
     def describe(z):
         if z.form == "sponge":
@@ -143,16 +181,26 @@ def reflection(args, out, baseline):
         describe(z) for z in case.waves.absorbing)
     print(f"status {s['status']}  steps {s['n_steps']}  wall {s['wall_time_s']:.1f} s  t_end {s['t_end']:.3f} s  "
           f"fluid {s['n_fluid']}  boundary {s['n_boundary']}")
-    print(f"reflection at G_ref (x = {ref.x} m), {what}: incident crest {hc:.5f} m at {tc:.3f} s")
-    print(f"  reflected crest (above the running mean over {window:.2f} s): {hw:.5f} m at {tw:.3f} s: "
+    print(f"reference (no zone, tank {length_ref:.3f} m): status {s_ref['status']}  steps {s_ref['n_steps']}  wall "
+          f"{s_ref['wall_time_s']:.1f} s  fluid {s_ref['n_fluid']}  ({ref_out})")
+    print(f"reflection at G_ref (x = {ref.x} m), {what}: records smoothed by a Gaussian of {sig_t:.3f} s; "
+          f"incident crest {hc:.5f} m at {tc:.3f} s (raw {hc_raw:.5f} m); reflected = eta - eta_reference")
+    print(f"  noise: before any reflection can arrive (t < {t_first:.2f} s) |eta - eta_reference| <= "
+          f"{np.abs(r[early]).max() if early.any() else float('nan'):.5f} m; the reference's own largest later "
+          f"elevation (nothing comes back there) {h_noise:.5f} m = {100 * h_noise / hc:.1f} %")
+    print(f"  REFLECTED CREST (above its running mean over {window:.2f} s): {hw:.5f} m at {tw:.3f} s: "
           f"{100 * hw / hc:.1f} % of the incident height (goal under 5 %)")
-    print(f"  largest later elevation (crest plus the level's rise): {hr:.5f} m: {100 * hr / hc:.1f} %; a closed "
-          f"tank of {tank:.2f} m settles {rise:.5f} m ({100 * rise / hc:.1f} %) above still water once the wave's "
-          f"volume 2A/k is spread over it, which no zone can remove")
+    print(f"  largest reflected elevation (crest plus the returning volume): {hr:.5f} m: {100 * hr / hc:.1f} %; "
+          f"the closed tank of {tank:.2f} m settles {rise:.5f} m ({100 * rise / hc:.1f} %) above still water once the "
+          f"wave's volume 2A/k is spread over it, which no zone can remove")
+    print(f"  (unsmoothed G_ref alone, largest later elevation over the raw incident crest: {h_old:.5f} m, "
+          f"{100 * h_old / hc_raw:.1f} %; the measure of the first issue-4 runs)")
     if t[-1] < t_echo:
         print(f"  NOTE: the record ends at {t[-1]:.2f} s, before the echo of the end wall at x = {x_far} m can have "
               f"passed G_ref ({t_echo:.2f} s): reflections from deep in the zone are not in it")
-    plot(out / "reflection.png", t, [("G_ref", eta)], [(t, None)], f"reflection, {what}")
+    plot(out / "reflection.png", t, [("G_ref", eta), ("G_ref, reference (no zone, long tank)", eta_ref),
+                                     ("reflected: difference", r)], [(t, None)] * 3, f"reflection, {what}")
+    return hw / hc
 
 
 def paddle(args, out):
@@ -206,6 +254,9 @@ def main():
     ap.add_argument("--reflection", action="store_true")
     ap.add_argument("--baseline", action="store_true", help="with --reflection: without the absorbing zone")
     ap.add_argument("--paddle", action="store_true")
+    ap.add_argument("--reference", default=None, help="with --reflection: folder of the reference run (no zone, "
+                    "long tank; run there if missing), default out/validate_solitary_reflection_reference")
+    ap.add_argument("--rerun-reference", action="store_true")
     args = ap.parse_args()
     name = "paddle" if args.paddle else ("reflection_baseline" if args.baseline else
                                          "reflection" if args.reflection else "flat")

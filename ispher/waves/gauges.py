@@ -67,3 +67,22 @@ def reflected_crest(t, eta, *, t_incident: float, t_after: float, window: float)
     hp = es - integral / window
     i = int(np.nanargmax(hp))
     return float(hp[i]), float(ts[i])
+
+
+def smooth(t, eta, *, sigma: float, dt: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The record resampled uniformly (step ``dt``, default sigma/20) and smoothed by a
+    Gaussian of standard deviation ``sigma`` seconds (ends padded with the end values).
+
+    A gauge in a particle model records the surface's particle noise too (at D0 = d/10
+    about +-D0/3 at periods near 0.5 s after a solitary wave has passed, with no
+    reflection at all); a Gaussian of sigma = 0.5/(kc) keeps 83 % of a solitary wave's
+    crest and 19 % of a 0.5 s oscillation. Apply it to the incident and the reflected wave
+    alike, and compare heights of smoothed records only."""
+    t, eta = np.asarray(t, float), np.asarray(eta, float)
+    dt = dt or sigma / 20.0
+    tt = np.arange(t[0], t[-1] + 0.5 * dt, dt)
+    ee = np.interp(tt, t, eta)
+    half = int(np.ceil(4.0 * sigma / dt))
+    ker = np.exp(-0.5 * (np.arange(-half, half + 1) * dt / sigma) ** 2)
+    ker /= ker.sum()
+    return tt, np.convolve(np.pad(ee, (half, half), mode="edge"), ker, mode="valid")
