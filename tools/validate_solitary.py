@@ -9,11 +9,18 @@ G2..G10 (2 d .. 10 d from the initial crest; sub-sample parabola at the peak) gi
 celerity by a least-squares fit, compared with c = sqrt(g (d + A)) (thesis 3.24; goal
 within 2 %); the crest height at G10 against A and against G2 (goal: loss under 5 %).
 ``--reflection`` runs cases/solitary_absorbing.yaml (a longer channel, G_ref 8 d before
-the zone) and reports, after the incident wave has gone (k c (t - t_crest) > 3), the
-reflected crest at G_ref (the record minus its running mean over twice the wave's
-duration, 12/(kc)) over the incident crest height (goal under 5 %), and the largest raw
-elevation, which also holds the closed tank's rise of level (the wave's volume 2A/k over
-the tank length, printed) and so cannot go below it; ``--baseline``
+the zone) and a reference run (the same without the zone in a tank long enough that
+nothing returns to G_ref before the end; kept in --reference and reused). The reflected
+wave is G_ref minus the reference's G_ref, both smoothed by a Gaussian of 0.5/(kc) (the
+gauge records the surface's particle noise: +-D0/3 at periods near 0.5 s with nothing
+reflected); its crest above its own running mean over 12/(kc) (twice the wave's
+duration), after the incident wave has gone (k c (t - t_crest) > 3), over the smoothed
+incident crest is the reflection (goal under 5 %). Also printed: the noise floor (the two
+runs' difference before any reflection can arrive, the reference's own later
+elevations), the largest reflected elevation, which holds the wave's volume returning
+from the zone (a closed tank settles 2A/(k L_tank) above still water, printed, which no
+zone can remove), and the first issue-4 measure (the largest raw elevation at G_ref
+after the incident wave). ``--baseline``
 runs the same without the absorbing zone (the end wall reflects). ``--paddle``: the wave made by Goring's piston law, its height
 at the gauge 5 d from the paddle against the target A (goal within 5 %) and its shape
 against sech^2. Writes PNGs into --out. Nothing here is tuned to pass.
@@ -149,8 +156,8 @@ def reflection(args, out, baseline):
         run(case_file, ref_out, ref_sets)
     s, data = load(out)
     s_ref, data_ref = load(ref_out)
-    if abs(s_ref["t_end"] - s["t_end"]) > 1e-6:
-        raise SystemExit(f"the reference in {ref_out} ends at {s_ref['t_end']} s, the run at {s['t_end']} s: "
+    if s_ref["t_end"] < s["t_end"] - 1e-6 or s_ref["n_steps"] < 1:
+        raise SystemExit(f"the reference in {ref_out} ends at {s_ref['t_end']} s, before the run ({s['t_end']} s): "
                          "--rerun-reference")
     t_raw, eta_raw = data["t"], data["G_ref"]
     tc_raw, hc_raw = crest(t_raw, eta_raw, t_max=t_inc + 1.5 / (k * c))
