@@ -25,8 +25,8 @@ only the velocity damped, a long wave of speed c keeps ``exp(-int sigma ds / (2 
 its height per pass, ``exp(-sigma_max L_d / ((n + 1) c))`` over the round trip to the end
 wall and back; what it reflects comes from the rate's gradient, small when sigma rises
 over a length longer than the wave and sigma stays below the wave's frequency near the
-entry (a linear shallow-water model of the case, README, put sigma_max = 5 /s, L_d = 20 d
-at about 3 % reflected).
+entry (tools/sponge_1d.py, linear shallow water, puts sigma_max = 5 /s, n = 2, L_d = 20 d
+at 2.7 % reflected; the SPH case measures 14 %, README).
 """
 from __future__ import annotations
 
