@@ -142,7 +142,9 @@ def reflection(args, out, baseline):
     t_end = case.time.end
     # the reference: no zone, the tank long enough that its far end's echo reaches G_ref after t_end
     d0 = case.particles.spacing
-    need = ref.x + c0 * (t_end - t_inc) / 2.0 + 3.0 / k
+    # the echo's front (3/k ahead of its crest, where eta = 1 % of A) at the celerity c (the
+    # fastest) reaches G_ref after t_end: 2 (x_far - x_g) - 3/k >= c (t_end - t_inc)
+    need = ref.x + (c * (t_end - t_inc) + 3.0 / k) / 2.0
     length_ref = math.ceil((need - float(xs.min())) / d0) * d0
     ref_sets = [x for x in args.set if not x.startswith("waves.absorbing")] + ["waves.absorbing=[]"] + \
         extended(case, length_ref)
@@ -156,6 +158,15 @@ def reflection(args, out, baseline):
         run(case_file, ref_out, ref_sets)
     s, data = load(out)
     s_ref, data_ref = load(ref_out)
+    from ispher.case import load_case as _load
+    case_ref = _load(ref_out / "case.yaml")
+    xs_ref = np.concatenate([pts[:, 0] for _, pts in wall_polylines(case_ref)])
+    if case_ref.waves is not None and case_ref.waves.absorbing:
+        raise SystemExit(f"the reference in {ref_out} has an absorbing zone: --rerun-reference")
+    if float(xs_ref.max()) < need - 1e-9:
+        print(f"WARNING: the reference's tank ends at {xs_ref.max():.3f} m, short of {need:.3f} m: the front of "
+              f"its own end wall's echo may reach G_ref before {t_end} s (--rerun-reference)")
+    length_ref = float(xs_ref.max() - xs_ref.min())
     if s_ref["t_end"] < s["t_end"] - 1e-6 or s_ref["n_steps"] < 1:
         raise SystemExit(f"the reference in {ref_out} ends at {s_ref['t_end']} s, before the run ({s['t_end']} s): "
                          "--rerun-reference")

@@ -73,9 +73,9 @@ def smooth(t, eta, *, sigma: float, dt: float | None = None) -> tuple[np.ndarray
     """The record resampled uniformly (step ``dt``, default sigma/20) and smoothed by a
     Gaussian of standard deviation ``sigma`` seconds (ends padded with the end values).
 
-    A gauge in a particle model records the surface's particle noise too (at D0 = d/10
-    about +-D0/3 at periods near 0.5 s after a solitary wave has passed, with no
-    reflection at all); a Gaussian of sigma = 0.5/(kc) keeps 83 % of a solitary wave's
+    After a solitary wave of the stacked start has passed, a gauge at D0 = d/10 records
+    oscillations of about +-D0/3 at periods near 0.5 s with nothing reflected at all
+    (trailing waves of the start and the surface's particle noise); a Gaussian of sigma = 0.5/(kc) keeps 83 % of a solitary wave's
     crest and 19 % of a 0.5 s oscillation. Apply it to the incident and the reflected wave
     alike, and compare heights of smoothed records only."""
     t, eta = np.asarray(t, float), np.asarray(eta, float)
