@@ -129,6 +129,11 @@ def test_sponge_rate_profile_and_dt_independence():
             z.damp(x, u, dt)
         np.testing.assert_allclose(u[:, 0], expect, rtol=1e-12)
         np.testing.assert_allclose(u[:, 1], expect, rtol=1e-12)
+    Zone.components = "horizontal"
+    u = np.ones((4, 2))
+    z.damp(x, u, 0.2)
+    np.testing.assert_allclose(u[:, 0], expect, rtol=1e-12)
+    assert np.all(u[:, 1] == 1.0)
 
 
 def test_sponge_keys_validated():

@@ -526,6 +526,10 @@ class Absorbing(_Model):
     power: Real = _field(
         2.0, "Exponent of the sponge's rate profile sigma_max (s/L_d)^power (form: sponge); "
         "2 or more starts the rate with zero slope at the entry.", ge=1.0, le=10.0)
+    components: Literal["both", "horizontal", "vertical"] = _field(
+        "both", "Which velocity components are damped: 'both' (the thesis's 'particle "
+        "velocity'), 'horizontal' (u_x only, the long wave's mass flux) or 'vertical' "
+        "(u_y only).")
 
 
 class Goring(_Model):

@@ -26,7 +26,8 @@ its height per pass, ``exp(-sigma_max L_d / ((n + 1) c))`` over the round trip t
 wall and back; what it reflects comes from the rate's gradient, small when sigma rises
 over a length longer than the wave and sigma stays below the wave's frequency near the
 entry (tools/sponge_1d.py, linear shallow water, puts sigma_max = 5 /s, n = 2, L_d = 20 d
-at 2.7 % reflected; the SPH case measures 14 %, README).
+at 2.7 % reflected; the SPH case measures 14 %, README). ``components`` damps only the
+horizontal or only the vertical velocity instead of both (for either form).
 """
 from __future__ import annotations
 
@@ -72,4 +73,8 @@ class AbsorbingZones:
                 f = damping_factor(s[sel], length=z.length, beta=z.beta)
                 if z.period is not None:
                     f = f ** (dt / z.period)
-            u[sel] *= f[:, None]
+            comp = getattr(z, "components", "both")
+            if comp == "both":
+                u[sel] *= f[:, None]
+            else:
+                u[sel, 0 if comp == "horizontal" else 1] *= f
