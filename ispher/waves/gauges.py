@@ -39,3 +39,50 @@ def reflected_height(t, eta, *, t_incident: float, t_after: float) -> float:
         raise ValueError(f"the record ends at {t[-1]:g} s, before t_incident + t_after = "
                          f"{t_incident + t_after:g} s: run longer to see the reflection")
     return float(np.nanmax(eta[sel]))
+
+
+def reflected_crest(t, eta, *, t_incident: float, t_after: float, window: float) -> tuple[float, float]:
+    """``(height, time)`` of the largest crest above the slowly varying level, after the
+    incident wave: from ``t_incident + t_after`` on, the record minus its centred running
+    mean over ``window`` seconds (edges padded with the end values).
+
+    In a closed tank a solitary wave's volume M per unit width cannot leave: once absorbed
+    the level rises towards M / L_tank everywhere, and that mass returns from an absorbing
+    zone as a long, low rise. This separates the reflected wave (a crest) from that rise;
+    a crest as long as the window loses about a third of its height to the mean, so take
+    the window at least twice the incident wave's duration."""
+    t, eta = np.asarray(t, float), np.asarray(eta, float)
+    sel = t >= t_incident + t_after
+    if not sel.any():
+        raise ValueError(f"the record ends at {t[-1]:g} s, before t_incident + t_after = "
+                         f"{t_incident + t_after:g} s: run longer to see the reflection")
+    ts, es = t[sel], eta[sel]
+    # running mean on the record's own (variable) sampling: trapezoid integral of eta
+    cum = np.concatenate([[0.0], np.cumsum(0.5 * (es[1:] + es[:-1]) * np.diff(ts))])
+    lo = np.clip(ts - 0.5 * window, ts[0], ts[-1])
+    hi = np.clip(ts + 0.5 * window, ts[0], ts[-1])
+    integral = np.interp(hi, ts, cum) - np.interp(lo, ts, cum)
+    # pad with the end values where the window runs past the record
+    integral += es[0] * (lo - (ts - 0.5 * window)) + es[-1] * ((ts + 0.5 * window) - hi)
+    hp = es - integral / window
+    i = int(np.nanargmax(hp))
+    return float(hp[i]), float(ts[i])
+
+
+def smooth(t, eta, *, sigma: float, dt: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """The record resampled uniformly (step ``dt``, default sigma/20) and smoothed by a
+    Gaussian of standard deviation ``sigma`` seconds (ends padded with the end values).
+
+    After a solitary wave of the stacked start has passed, a gauge at D0 = d/10 records
+    oscillations of about +-D0/3 at periods near 0.5 s with nothing reflected at all
+    (trailing waves of the start and the surface's particle noise); a Gaussian of sigma = 0.5/(kc) keeps 83 % of a solitary wave's
+    crest and 19 % of a 0.5 s oscillation. Apply it to the incident and the reflected wave
+    alike, and compare heights of smoothed records only."""
+    t, eta = np.asarray(t, float), np.asarray(eta, float)
+    dt = dt or sigma / 20.0
+    tt = np.arange(t[0], t[-1] + 0.5 * dt, dt)
+    ee = np.interp(tt, t, eta)
+    half = int(np.ceil(4.0 * sigma / dt))
+    ker = np.exp(-0.5 * (np.arange(-half, half + 1) * dt / sigma) ** 2)
+    ker /= ker.sum()
+    return tt, np.convolve(np.pad(ee, (half, half), mode="edge"), ker, mode="valid")
