@@ -102,6 +102,22 @@ def packwood_peregrine(x, *, hi, h0, hp, kp, nu=1e-6):
     return 1.0 / (1.0 + cs * hi * np.asarray(x) / h0 ** 2)
 
 
+def crest_heights(pr, x_bed):
+    """(distance over the bed, crest height) of the gauges ``G<x>`` the crest has passed: its
+    maximum must come at least 0.5 s before the record ends (a gauge the wave has not reached
+    reads only the still level)."""
+    t = pr["t"]
+    gauges = sorted((n for n in pr if n.startswith("G")), key=lambda n: float(n[1:]))
+    rows = []
+    late = t > 0.5
+    for n in gauges:
+        k = int(np.nanargmax(pr[n][late]))
+        t_k, crest = t[late][k], float(pr[n][late][k])
+        if t_k < t[-1] - 0.5 and crest > 0.2 * np.nanmax(pr[gauges[0]]):
+            rows.append((float(n[1:]) - x_bed, crest))
+    return np.asarray(rows)
+
+
 def bed(args):
     from ispher.case import load_case
 
@@ -115,42 +131,45 @@ def bed(args):
     h_p = max(p[1] for p in zone.polygon)
     h0 = 0.8 - h_p
     hi = case.waves.paddle.goring.amplitude
-    r = load_run(out)
-    s, pr = r["summary"], r["probes"]
-    print(f"status {s.get('status')} ({s.get('reason', '')}), {s.get('n_fluid')} fluid particles, "
-          f"{s.get('n_steps')} steps to {s.get('t_end')} s, {s.get('wall_time_s', float('nan')):.0f} s wall")
-    gauges = sorted((n for n in pr if n.startswith("G")), key=lambda n: float(n[1:]))
-    xs = np.array([float(n[1:]) for n in gauges])
-    crest = np.array([np.nanmax(pr[n]) for n in gauges])
-    dist = xs - x_bed
-    theory = packwood_peregrine(dist, hi=hi, h0=h0, hp=h_p, kp=zone.permeability)
-    h_first = crest[0]
-    print(f"\nH_i = {hi} m (paddle target); crest at x = {xs[0]} m (first gauge): {h_first:.4f} m")
-    print("\n| distance over the bed (m) | H/H_i ispher | H/H(first gauge) ispher | Packwood & Peregrine |\n|---|---|---|---|")
-    for d, c, th in zip(dist, crest, theory):
-        if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
-            print(f"| {d:g} | {c / hi:.3f} | {c / h_first:.3f} | {th:.3f} |")
-    print("(thesis SPH at 36 m: 0.672; the formula: 0.695)")
-    # pressure pairs
-    print("\n| x (m) | peak dynamic pressure (Pa) | max |P_above - P_below| (Pa) | ratio |\n|---|---|---|---|")
-    p_static = 1000.0 * G * h0  # at the interface, below still water
-    for x in (10, 15, 20):
-        a, b = pr.get(f"P{x}_above"), pr.get(f"P{x}_below")
-        if a is None or b is None:
-            continue
-        dyn = np.nanmax(np.abs(0.5 * (a + b) - p_static))
-        diff = np.nanmax(np.abs(a - b))
-        print(f"| {x} | {dyn:.0f} | {diff:.0f} | {diff / dyn:.1%} |")
+    runs = [(out, "ispher")] + [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in args.also]
     plt = pyplot()
-    fig, ax = plt.subplots(figsize=(8, 4))
-    ax.plot(dist, crest / hi, "o-", ms=3, label="ispher, H/H_i (H_i = paddle target)")
-    ax.plot(dist, crest / h_first, "s-", ms=3, label="ispher, H/H at the first gauge")
-    xx = np.linspace(0, dist.max(), 200)
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for folder, label in runs:
+        r = load_run(folder)
+        s, pr = r["summary"], r["probes"]
+        print(f"\n## {label} ({folder}): status {s.get('status')}, {s.get('n_fluid')} fluid particles, "
+              f"{s.get('n_steps')} steps to {s.get('t_end')} s, {s.get('wall_time_s', float('nan')):.0f} s wall")
+        rows = crest_heights(pr, x_bed)
+        if not len(rows):
+            continue
+        dist, crest = rows[:, 0], rows[:, 1]
+        theory = packwood_peregrine(dist, hi=hi, h0=h0, hp=h_p, kp=zone.permeability)
+        print(f"H_i = {hi} m (paddle target); crest at the first gauge (x = {dist[0] + x_bed:g} m): {crest[0]:.4f} m")
+        print("\n| distance over the bed (m) | H/H_i | H/H(first gauge) | Packwood & Peregrine |\n|---|---|---|---|")
+        for d, c, th in zip(dist, crest, theory):
+            if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
+                print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {th:.3f} |")
+        ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
+        pairs = [x for x in (10, 15, 20) if f"P{x}_above" in pr]
+        if pairs:
+            print("\n| x (m) | peak dynamic pressure above / below (Pa) | peak difference / peak | largest "
+                  "instantaneous difference / peak |\n|---|---|---|---|")
+        late = pr["t"] > 0.05  # the first sample precedes the first solve
+        for x in pairs:
+            # dynamic pressure: minus the still-water hydrostatic pressure at each probe (y = 0.401, 0.399 m)
+            a = pr[f"P{x}_above"][late] - 1000.0 * G * (0.8 - 0.401)
+            b = pr[f"P{x}_below"][late] - 1000.0 * G * (0.8 - 0.399)
+            peak = max(np.nanmax(a), np.nanmax(b))
+            print(f"| {x} | {np.nanmax(a):.0f} / {np.nanmax(b):.0f} | {abs(np.nanmax(a) - np.nanmax(b)) / peak:.1%} | "
+                  f"{np.nanmax(np.abs(a - b)) / peak:.1%} |")
+    print("\n(Packwood & Peregrine at 36 m: 0.695 by the formula; the thesis SPH: 0.672)")
+    xx = np.linspace(0, 38.0, 200)
     ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=h_p, kp=zone.permeability), "k--",
             label="Packwood & Peregrine (1980), as the thesis reads it")
     ax.plot([36.0], [0.672], "r^", label="thesis SPH at 36 m")
     ax.set_xlabel("distance travelled over the porous bed (m)")
     ax.set_ylabel("H / H_i")
+    ax.set_ylim(0, 1.1)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7)
     fig.tight_layout()
@@ -216,6 +235,8 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--no-run", action="store_true")
     ap.add_argument("--fig-dir", default=None)
+    ap.add_argument("--also", action="append", default=[],
+                    help="--bed: another run folder to overlay, DIR or DIR=LABEL (e.g. averaging none)")
     args = ap.parse_args()
     (liu if args.liu else bed if args.bed else breakwater if args.breakwater else darcy)(args)
 
