@@ -99,7 +99,7 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_finishes(tmp_path):
             break
         time.sleep(0.2)
     proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=120)
+    _, err = proc.communicate(timeout=300)
     assert proc.returncode == 130, err
     assert "checkpoint" in err
     s = json.loads((out / "summary.json").read_text())

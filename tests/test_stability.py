@@ -94,7 +94,8 @@ def test_rest_monitor_sees_drift_and_leaks(make_tank):
 VIOLENT = CASES / "solitary_violent_slope.yaml"  # H/d = 0.6 on a 1:10 slope, 10 particles over d = 0.1 m
 
 
-def run_violent(tmp_path, *sets, timeout=120):
+def run_violent(tmp_path, *sets, timeout=600):
+    # the timeout catches a hang, not slowness: a cold numba cache on a loaded machine took > 120 s
     out = tmp_path / "run"
     r = subprocess.run([sys.executable, "-m", "ispher", "run", str(VIOLENT), "--out", str(out), "--quiet",
                         "--set", "output.format=none", *(a for s in sets for a in ("--set", s))],

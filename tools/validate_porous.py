@@ -191,7 +191,8 @@ def breakwater(args):
     for g in ("WG1", "WG2"):
         k = int(np.nanargmax(pr[g]))
         print(f"{g}: crest {pr[g][k]:.4f} m at {t[k]:.3f} s, trough after it {np.nanmin(pr[g][k:]):.4f} m")
-    a, b = pr["P_front"], pr["P_front_in"]
+    late = t > 0.05  # the first sample precedes the first solve
+    a, b = pr["P_front"][late], pr["P_front_in"][late]
     dyn = np.nanmax(np.abs(0.5 * (a + b) - 1000.0 * G * (0.106 - 0.03)))
     print(f"pressure pair across the weather face: max |difference| {np.nanmax(np.abs(a - b)):.0f} Pa, "
           f"{np.nanmax(np.abs(a - b)) / dyn:.1%} of the peak dynamic pressure {dyn:.0f} Pa")
