@@ -429,6 +429,18 @@ def test_every_field_has_a_description():
 
 @pytest.mark.parametrize("path", sorted((Path(__file__).resolve().parents[1] / "cases").glob("*.yaml")),
                          ids=lambda p: p.name)
+def test_every_shipped_case_reads_back_from_its_resolved_case(path, tmp_path):
+    """The resolved case.yaml of a run (every key, defaults filled) loads back to the same case,
+    so `ispher run --resume` and re-runs work (a sponge zone's written default beta was refused)."""
+    from ispher.case.load import dump_case, load_case
+
+    case = load_case(path)
+    again = load_case(write(tmp_path, dump_case(case), "resolved.yaml"))
+    assert again.model_dump(exclude={"provenance"}) == case.model_dump(exclude={"provenance"})
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).resolve().parents[1] / "cases").glob("*.yaml")),
+                         ids=lambda p: p.name)
 def test_every_shipped_case_validates_and_builds(path):
     """What `ispher check` does for each file in cases/: schema, semantics and the particle build."""
     from ispher.case.load import load_case

@@ -1218,6 +1218,8 @@ def _wave_problems(waves: Waves, geometry: Geometry | None, walls: _Walls | None
                 out.append((loc + ("wall",), f"= {pad.wall!r}: no such wall in geometry.walls "
                             f"({', '.join(repr(n) for n in names) or 'none'}; the tank cannot move)"))
     sides: dict[str, int] = {}
+    # the other form's keys are errors only when given a value of their own: a resolved case
+    # (dump_case) writes every key, defaults included, and must read back
     for i, zone in enumerate(waves.absorbing):
         loc = ("waves", "absorbing", i)
         if zone.side in sides:
@@ -1231,14 +1233,14 @@ def _wave_problems(waves: Waves, geometry: Geometry | None, walls: _Walls | None
             if zone.period is not None:
                 out.append((loc + ("period",), f"= {zone.period!r}: period belongs to form "
                             "'thesis' (f^(dt/T)); form 'sponge' is already a rate (sigma_max)"))
-            if "beta" in zone.model_fields_set:
+            if "beta" in zone.model_fields_set and zone.beta != Absorbing.model_fields["beta"].default:
                 out.append((loc + ("beta",), f"= {zone.beta!r}: beta belongs to form 'thesis' "
                             "(eq. 3.28); form 'sponge' takes sigma_max and power"))
         else:
             if zone.sigma_max is not None:
                 out.append((loc + ("sigma_max",), f"= {zone.sigma_max!r}: sigma_max belongs to "
                             "form 'sponge'; set form: sponge or drop it"))
-            if "power" in zone.model_fields_set:
+            if "power" in zone.model_fields_set and zone.power != Absorbing.model_fields["power"].default:
                 out.append((loc + ("power",), f"= {zone.power!r}: power belongs to form "
                             "'sponge'; set form: sponge or drop it"))
         if walls:
