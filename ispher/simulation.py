@@ -59,7 +59,12 @@ class Progress:
         self.enabled = enabled and (self.tty or not os.environ.get("CI"))
         self._last = 0.0
         self._next_fraction = 0.1
+        self.start(0.0, 0)
+
+    def start(self, t: float, step: int) -> None:
+        """Rates and ETA count from here (a resumed run: from the checkpoint, not from t = 0)."""
         self._t0 = time.perf_counter()
+        self._t_start, self._step_start = t, step
 
     def update(self, *, t, dt, step, iters):
         if not self.enabled:
@@ -72,10 +77,11 @@ class Progress:
             return
         self._last = now
         wall = now - self._t0
-        rate = t / wall if wall > 0 else 0.0
+        rate = (t - self._t_start) / wall if wall > 0 else 0.0
         eta = (self.t_end - t) / rate if rate > 0 else float("inf")
+        steps = (step - self._step_start) / wall if wall > 0 else 0.0
         line = (f"t = {t:.4f} / {self.t_end:g} s  ({100 * frac:5.1f} %)  dt = {dt:.2e} s  step {step}  "
-                f"PPE {iters} it  {step / wall if wall > 0 else 0:.1f} steps/s  ETA {eta:.0f} s")
+                f"PPE {iters} it  {steps:.1f} steps/s  ETA {eta:.0f} s")
         if self.tty:
             self.stream.write("\r" + line + "   ")
         else:
@@ -246,6 +252,7 @@ class Simulation:
                 if writers:
                     self.write_frame(writers)
                 self.next_output = case.output.interval
+            self.progress.start(self.t, self.n_steps)
             while self.t < case.time.end - 1e-12:
                 if self._stop_requested:
                     raise KeyboardInterrupt

@@ -109,3 +109,21 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_finishes(tmp_path):
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert json.loads((out / "summary.json").read_text())["status"] == "ok"
+
+
+def test_progress_of_a_resumed_run_counts_from_the_checkpoint(monkeypatch):
+    """After --resume at t = 5 s (step 1000), rate and ETA come from the steps run since then
+    (they printed '9576 steps/s, ETA 1 s' at the first line of a resumed 33 000-particle run)."""
+    import io
+
+    import ispher.simulation as simulation
+
+    monkeypatch.delenv("CI", raising=False)
+    clock = iter([0.0, 100.0, 110.0])  # construction, start() at the resume, the update 10 s later
+    monkeypatch.setattr(simulation.time, "perf_counter", lambda: next(clock))
+    stream = io.StringIO()
+    p = simulation.Progress(10.0, enabled=True, stream=stream)
+    p.start(5.0, 1000)
+    p.update(t=6.0, dt=1e-3, step=1100, iters=7)
+    line = stream.getvalue()
+    assert "10.0 steps/s" in line and "ETA 40 s" in line, line
