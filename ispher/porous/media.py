@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from .interface import LINEAR, SHEPARD
-from .zones import distance_to_segments, interface_segments, points_in_polygon
+from .zones import distance_to_segments, interface_segments, zone_index
 
 
 class PorousMedia:
@@ -48,14 +48,7 @@ class PorousMedia:
     def zone_index(self, x: np.ndarray, *, on_edge: float = 0.0) -> np.ndarray:
         """Index of the zone holding each point, -1 outside all. ``on_edge > 0`` also counts the
         points within that distance of a zone's outline as inside (wall particles on it)."""
-        idx = np.full(len(x), -1, np.int64)
-        for k, poly in enumerate(self.polygons):
-            inside = points_in_polygon(x, poly)
-            if on_edge > 0.0:
-                a = poly
-                inside |= distance_to_segments(x, a, np.roll(a, -1, axis=0)) <= on_edge
-            idx[inside & (idx < 0)] = k
-        return idx
+        return zone_index(x, self.polygons, on_edge=on_edge)
 
     def state(self, x: np.ndarray, u: np.ndarray, n_fluid: int, n_centre: int, dt: float):
         """Porosity ``n`` (length n_centre), drag rate ``D`` (1/s, fluid rows) and PPE

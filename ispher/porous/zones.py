@@ -38,6 +38,18 @@ def distance_to_segments(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndar
     return best
 
 
+def zone_index(x: np.ndarray, polygons, *, on_edge: float = 0.0) -> np.ndarray:
+    """Index of the polygon holding each row of ``x``, -1 outside all (the first one wins).
+    ``on_edge > 0`` also counts the points within that distance of an outline as inside."""
+    idx = np.full(len(x), -1, np.int64)
+    for k, poly in enumerate(polygons):
+        inside = points_in_polygon(x, poly)
+        if on_edge > 0.0:
+            inside |= distance_to_segments(x, poly, np.roll(poly, -1, axis=0)) <= on_edge
+        idx[inside & (idx < 0)] = k
+    return idx
+
+
 def polygon_edges(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return polygon, np.roll(polygon, -1, axis=0)
 

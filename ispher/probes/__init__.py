@@ -154,17 +154,14 @@ class FluidPressureProbe:
 
     def sample(self, P) -> float:
         from ..engine.kernel import kernel_norm, w_cubic
-        from ..porous.zones import points_in_polygon
+        from ..porous.zones import zone_index
 
         x = P.x[:P.n_fluid]
         d = x - self.point
         r = np.hypot(d[:, 0], d[:, 1])
         sel = np.flatnonzero(r < 2.0 * self.h)
         if self.polygons:
-            zone = np.full(sel.size, -1)
-            for k, poly in enumerate(self.polygons):
-                zone[(zone < 0) & points_in_polygon(x[sel], poly)] = k
-            sel = sel[zone == self.medium]
+            sel = sel[zone_index(x[sel], self.polygons) == self.medium]
         if sel.size == 0:
             return math.nan
         norm = kernel_norm(self.h)
@@ -195,9 +192,9 @@ def build_probe(pr, *, case, particles, scene):
     if pr.type == "fluid_pressure":
         point = np.asarray(pr.position, float)
         polygons = tuple(np.asarray(z.polygon, float) for z in case.porous.zones) if case.porous else ()
-        from ..porous.zones import points_in_polygon
+        from ..porous.zones import zone_index
 
-        medium = next((k for k, poly in enumerate(polygons) if points_in_polygon(point[None], poly)[0]), -1)
+        medium = int(zone_index(point[None], polygons)[0])
         return FluidPressureProbe(pr.name, point, scene.h, polygons, medium)
     pts = _wall_points(scene.polylines, pr.wall)
     if pr.type == "force":
