@@ -35,6 +35,18 @@ def run_dam_break(tmp_path, cfl, end):
     return r, out, json.loads((out / "summary.json").read_text())
 
 
+def assert_stopped_on_a_guard(r, out, s, what, *, end):
+    """A run that must have failed on a named guard before any NaN: exit 1, the guard and what to
+    try in stderr, status and reason in summary.json, finite probes up to the failure."""
+    assert s["status"] == "failed", f"no Courant number up to 10 made {what} fail"
+    assert r.returncode == 1, r.stderr
+    assert s["guard"] in GUARDS and s["guard"] != "non_finite", s["reason"]  # caught before any NaN
+    assert f"ispher: run failed: {s['guard']}: " in r.stderr and "time.cfl" in r.stderr  # what to try
+    assert s["reason"].startswith(f"{s['guard']}: ") and s["t_end"] < end
+    probes = probes_rows(out / "probes.csv")
+    assert probes["t"][-1] == pytest.approx(s["t_end"]) and all(np.isfinite(v).all() for v in probes.values())
+
+
 def test_large_courant_number_stops_on_a_guard_not_nan(tmp_path):
     """Up the ladder C = 4, 8, 10 until a run fails (measured: C = 4 fails at 0.38 s, left_domain;
     where exactly depends on the step sequence, docs/stability.md)."""
@@ -42,13 +54,7 @@ def test_large_courant_number_stops_on_a_guard_not_nan(tmp_path):
         r, out, s = run_dam_break(tmp_path, cfl, 1.0)
         if s["status"] != "ok":
             break
-    assert s["status"] == "failed", "no Courant number up to 10 made the coarse dam break fail"
-    assert r.returncode == 1, r.stderr
-    assert s["guard"] in GUARDS and s["guard"] != "non_finite", s["reason"]  # caught before any NaN
-    assert f"ispher: run failed: {s['guard']}: " in r.stderr and "time.cfl" in r.stderr  # what to try
-    assert s["reason"].startswith(f"{s['guard']}: ") and s["t_end"] < 1.0
-    probes = probes_rows(out / "probes.csv")
-    assert probes["t"][-1] == pytest.approx(s["t_end"]) and all(np.isfinite(v).all() for v in probes.values())
+    assert_stopped_on_a_guard(r, out, s, "the coarse dam break", end=1.0)
 
 
 def test_the_same_dam_break_at_courant_1_reaches_the_end(tmp_path):
@@ -110,7 +116,8 @@ def test_violent_solitary_wave_at_pure_source_terms(tmp_path, alpha):
     probes stay finite, and the crest reaches the toe at about its speed sqrt(g (d + H)) with its
     height (measured over 3 s: G_toe max 0.068 m at alpha = 0, 0.075 m at alpha = 1, at 0.54-0.55 s;
     docs/stability.md)."""
-    H, d, c = 0.06, 0.1, math.sqrt(9.81 * 0.16)
+    H, d = 0.06, 0.1
+    c = math.sqrt(9.81 * (d + H))
     r, out, s = run_violent(tmp_path, f"ppe.alpha={alpha}", "time.end=0.8")
     assert r.returncode == 0 and s["status"] == "ok", s.get("reason")
     assert s["t_end"] == pytest.approx(0.8) and s["wall_crossings"] == 0
@@ -129,10 +136,4 @@ def test_violent_solitary_wave_at_large_courant_number_stops_on_a_guard(tmp_path
         r, out, s = run_violent(tmp_path, f"time.cfl={cfl}", "time.end=1.0")
         if s["status"] != "ok":
             break
-    assert s["status"] == "failed", "no Courant number up to 10 made the violent solitary wave fail"
-    assert r.returncode == 1, r.stderr
-    assert s["guard"] in GUARDS and s["guard"] != "non_finite", s["reason"]  # caught before any NaN
-    assert f"ispher: run failed: {s['guard']}: " in r.stderr and "time.cfl" in r.stderr  # what to try
-    assert s["reason"].startswith(f"{s['guard']}: ") and s["t_end"] < 1.0
-    probes = probes_rows(out / "probes.csv")
-    assert probes["t"][-1] == pytest.approx(s["t_end"]) and all(np.isfinite(v).all() for v in probes.values())
+    assert_stopped_on_a_guard(r, out, s, "the violent solitary wave", end=1.0)
