@@ -33,7 +33,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
-from _refdata import load_run, pyplot  # noqa: E402
+from _refdata import load_run, pyplot, save_figure  # noqa: E402
 
 LIU = ROOT.parent / "shared" / "reference" / "liu1999_porous_dambreak_olaflow"
 LIU_TIMES = {"b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
@@ -45,6 +45,12 @@ def run(case, out, sets):
     cmd += [x for s in sets for x in ("--set", s)]
     print("$", " ".join(cmd[1:]), flush=True)
     subprocess.run(cmd, check=False, cwd=ROOT)
+
+
+def status_line(s: dict) -> str:
+    """A run's status, size, steps, simulated end and wall time from its summary.json."""
+    return (f"status {s.get('status')}, {s.get('n_fluid')} fluid particles, {s.get('n_steps')} steps to "
+            f"{s.get('t_end')} s, {s.get('wall_time_s', float('nan')):.0f} s wall")
 
 
 def gauge_profile(probes, t, prefix="G"):
@@ -62,8 +68,7 @@ def liu(args):
         run(ROOT / "cases" / "porous_dam_break_liu.yaml", out, args.set)
     r = load_run(out)
     s = r["summary"]
-    print(f"status {s.get('status')}, {s.get('n_fluid')} fluid particles, {s.get('n_steps')} steps, "
-          f"{s.get('wall_time_s', float('nan')):.0f} s wall")
+    print(status_line(s))
     plt = pyplot()
     fig, axes = plt.subplots(len(LIU_TIMES), 1, figsize=(8, 11), sharex=True)
     print("\n| t (s) | RMS eta error (m) | RMS / reservoir depth 0.353 m | data points |\n|---|---|---|---|")
@@ -137,8 +142,7 @@ def bed(args):
     for folder, label in runs:
         r = load_run(folder)
         s, pr = r["summary"], r["probes"]
-        print(f"\n## {label} ({folder}): status {s.get('status')}, {s.get('n_fluid')} fluid particles, "
-              f"{s.get('n_steps')} steps to {s.get('t_end')} s, {s.get('wall_time_s', float('nan')):.0f} s wall")
+        print(f"\n## {label} ({folder}): {status_line(s)}")
         rows = crest_heights(pr, x_bed)
         if not len(rows):
             continue
@@ -167,16 +171,11 @@ def bed(args):
     ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=h_p, kp=zone.permeability), "k--",
             label="Packwood & Peregrine (1980), as the thesis reads it")
     ax.plot([36.0], [0.672], "r^", label="thesis SPH at 36 m")
-    ax.set_xlabel("distance travelled over the porous bed (m)")
     ax.set_ylabel("H / H_i")
     ax.set_ylim(0, 1.1)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    path = Path(args.fig_dir or out) / "porous_bed_attenuation.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    print(f"wrote {path}")
+    save_figure(fig, ax, args.fig_dir or out, "porous_bed_attenuation.png",
+                title="solitary wave over a porous bed: crest height against distance",
+                xlabel="distance travelled over the porous bed (m)")
 
 
 def breakwater(args):
@@ -185,8 +184,7 @@ def breakwater(args):
         run(ROOT / "cases" / "submerged_breakwater.yaml", out, args.set)
     r = load_run(out)
     s, pr = r["summary"], r["probes"]
-    print(f"status {s.get('status')}, {s.get('n_fluid')} fluid particles, {s.get('n_steps')} steps to "
-          f"{s.get('t_end')} s, {s.get('wall_time_s', float('nan')):.0f} s wall")
+    print(status_line(s))
     t = pr["t"]
     for g in ("WG1", "WG2"):
         k = int(np.nanargmax(pr[g]))
@@ -200,16 +198,10 @@ def breakwater(args):
     fig, ax = plt.subplots(figsize=(8, 4))
     for g in ("WG1", "WG2"):
         ax.plot(t, pr[g], label=f"{g}")
-    ax.set_xlabel("t (s), from the paddle's start")
     ax.set_ylabel("eta (m)")
-    ax.set_title("submerged porous breakwater: free surface 1.8 m before (WG1) and after (WG2) it", fontsize=9)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    path = Path(args.fig_dir or out) / "breakwater_gauges.png"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    print(f"wrote {path}")
+    save_figure(fig, ax, args.fig_dir or out, "breakwater_gauges.png",
+                title="submerged porous breakwater: free surface 1.8 m before (WG1) and after (WG2) it",
+                xlabel="t (s), from the paddle's start")
 
 
 def darcy(_args):
