@@ -42,7 +42,7 @@ class Scene:
     probes: list
     domain_lo: np.ndarray
     domain_hi: np.ndarray
-    fluid_height: float  # tallest fluid block, m: scale of sqrt(g H) for dt and E_div
+    fluid_height: float  # tallest fluid block (clear water with porous zones), m: scale of sqrt(g H)
 
 
 def probe_weights(tree, point, radius, d0, normals=None, dw=0.0):
@@ -149,6 +149,11 @@ def build(case) -> tuple[Particles, Scene]:
     hi = x.max(axis=0) + 2.0 * h
     hi[1] += hi[1] - lo[1]  # open-top tanks: splashes may rise above the walls
     fluid_height = max(b.size[1] for b in case.geometry.fluid_blocks)
+    if case.porous is not None and case.porous.zones:
+        from ..porous.zones import clear_water_height
+
+        clear = clear_water_height(xf, [np.asarray(z.polygon, float) for z in case.porous.zones], d0)
+        fluid_height = clear if clear > 0.0 else fluid_height
     scene = Scene(d0, h, rho0, dw, polylines, walls, probes, lo, hi, fluid_height)
     if any(pr.type != "pressure" for pr in case.probes):
         from ..probes import build_probe

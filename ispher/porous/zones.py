@@ -50,6 +50,27 @@ def zone_index(x: np.ndarray, polygons, *, on_edge: float = 0.0) -> np.ndarray:
     return idx
 
 
+def clear_water_height(x: np.ndarray, polygons, spacing: float) -> float:
+    """Tallest column of the fluid particles ``x`` outside every polygon, m: over each
+    ``spacing``-wide column, the span of its clear-water particles plus one spacing.
+
+    The scale of ``sqrt(g H)`` (automatic time step, divergence error) in a scene with porous
+    media: the water in the pores moves far slower than the drag-free water above them, so a
+    bed's thickness does not count (a 0.4 m bed under 0.4 m of water: H = 0.4 m, not 0.8 m)."""
+    x = np.asarray(x, float)
+    clear = x[zone_index(x, polygons) < 0]
+    if len(clear) == 0:
+        return 0.0
+    col = np.floor(clear[:, 0] / spacing).astype(np.int64)
+    col -= col.min()
+    top = np.full(col.max() + 1, -np.inf)
+    bottom = np.full(col.max() + 1, np.inf)
+    np.maximum.at(top, col, clear[:, 1])
+    np.minimum.at(bottom, col, clear[:, 1])
+    filled = np.isfinite(top)
+    return float(np.max(top[filled] - bottom[filled]) + spacing)
+
+
 def polygon_edges(polygon: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return polygon, np.roll(polygon, -1, axis=0)
 
