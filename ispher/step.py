@@ -57,7 +57,7 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
 * Shifting (``SHIFT``, ``SHIFT_VELOCITY``): not in the thesis. With the non-conservative
   (corrected) gradient nothing keeps particles apart: a velocity-scaled shift (Skillen
   et al. 2013; vanishes at rest) keeps a dam break ordered, and a weak constant-rate
-  shift (a rate per unit time, not per step) restores particle positions at rest (alpha = 0 has no other mechanism; lattice
+  shift restores particle positions at rest (alpha = 0 has no other mechanism; lattice
   shear modes next to the surface grow at ~1 /s without it). The shifting kernel has
   its own h = 0.9 D0, for which the square lattice is a stable equilibrium (at 1.3 D0
   Fickian shifting amplifies the same modes as the symmetric gradient).
@@ -169,14 +169,13 @@ class ISPHStep:
     #: PPE re-solves that fix surface particles with a negative pressure at P = 0 (ghost model);
     #: 0 = negative pressures are kept (the switching destabilises collapsing air pockets)
     SURFACE_CLAMP_PASSES = 0
-    #: constant-rate shifting, ``D = SHIFT hs^2 dt / dt_ref`` per step (0 = off), a rate per unit
-    #: time: ``dt_ref = 0.1 D0 / sqrt(g H)`` is the automatic step at C = 0.1 (H the clear-water
-    #: height). With alpha = 0 nothing else restores particle positions; it also steadies
-    #: alpha > 0 at rest. Per step (``SHIFT hs^2`` whatever dt) it grew with 1/dt, and at 1.4
-    #: times its rate it broke a solitary wave's surface up (docs/porous.md, "time step").
+    #: constant-rate shifting, ``D = SHIFT hs^2`` per step (0 = off; Lind et al. 2012 scale it per
+    #: step too): with alpha = 0 nothing else restores particle positions; it also steadies
+    #: alpha > 0 at rest. Its rate per unit time grows as 1/dt, and the margin is small: a
+    #: solitary wave (H/h = 0.275, D0 = h/10) breaks up at dt 0.71 of the automatic step (1.4
+    #: times the rate; 0.84 is fine), while the Hu & Kashiwagi dam break at D0 = 0.004 m blows up
+    #: at 0.89 s when the rate is held per unit time instead (docs/stability.md, "time step").
     SHIFT = 0.01
-    #: largest constant-rate coefficient per step (large Courant numbers)
-    SHIFT_MAX = 0.05
     #: constant-rate shifting at the free surface: "surface_tangential" (surface particles along
     #: the surface, all others fully) or "off" (no shift within 2h of the surface)
     SHIFT_NEAR = "surface_tangential"
@@ -238,8 +237,6 @@ class ISPHStep:
             raise ValueError("ISPHStep.FREE_SURFACE = 'ghost' needs GRADIENT = 'renormalised' "
                              "(the ghost moments enter the corrected gradient)")
         self.shift = float(self.SHIFT)
-        g_abs = float(np.linalg.norm(self.g)) or 9.81
-        self.shift_dt_ref = 0.1 * scene.spacing / np.sqrt(g_abs * scene.fluid_height)
         self.hs = self.SHIFT_H * scene.spacing
         self.norm_s = kernel_norm(self.hs)
         self.tab = half_plane_tables(self.h, self.norm, self.eta2, self.rho0)
@@ -590,11 +587,6 @@ class ISPHStep:
         if self.waves is not None:
             self.waves.dummy_pressure(p, x)  # an accelerating wall: - rho0 a . (x_d - x_w)
 
-    def constant_shift_coefficient(self, dt: float) -> float:
-        """``D / hs^2`` of the constant-rate shift in a step of ``dt``: ``SHIFT dt / dt_ref``
-        (a rate per unit time), at most ``SHIFT_MAX``."""
-        return min(self.shift * dt / self.shift_dt_ref, self.SHIFT_MAX)
-
     def _shift(self, x, u, dt, offsets, indices, sf, surface):
         """Shifting displacement of the fluid particles at ``x`` (see the class attributes)."""
         nf = self.P.n_fluid
@@ -606,7 +598,7 @@ class ISPHStep:
         tang = surface if self.SHIFT_NEAR == "surface_tangential" else near
         vtang = surface if self.SHIFT_VELOCITY_NEAR == "surface_tangential" else near
         if self.shift > 0.0:
-            c = np.full(nf, self.constant_shift_coefficient(dt))
+            c = np.full(nf, self.shift)
             if self.SHIFT_NEAR == "off":
                 c[near] = 0.0
             dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], tang, nf, offsets, indices,

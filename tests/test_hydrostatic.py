@@ -54,20 +54,3 @@ def test_particles_stay_at_rest(at_rest):
 
 def test_no_particle_through_a_wall(at_rest):
     assert at_rest[2] == 0
-
-
-def test_constant_rate_shift_is_a_rate_per_unit_time():
-    """The background (constant-rate) shift must not depend on how time is cut into steps:
-    two steps of dt/2 shift as much as one of dt. Per step it grew with 1/dt, and at 1.4
-    times the default rate a solitary wave's surface broke up (docs/porous.md, "time step")."""
-    from ispher.case import case_from_dict
-    from conftest import tank_case
-
-    case = case_from_dict(tank_case(d0=0.02, alpha=0.05, end=0.1), source="<hydrostatic>")
-    sim = Simulation(case, progress=False)
-    step = sim.stepper
-    dt_ref = 0.1 * 0.02 / np.sqrt(G * DEPTH)  # the automatic step at C = 0.1
-    assert step.constant_shift_coefficient(dt_ref) == pytest.approx(step.SHIFT, rel=1e-9)
-    for dt in (0.25 * dt_ref, 0.5 * dt_ref, 2.0 * dt_ref):
-        assert step.constant_shift_coefficient(dt) == pytest.approx(step.SHIFT * dt / dt_ref, rel=1e-9)
-    assert step.constant_shift_coefficient(1e3 * dt_ref) == step.SHIFT_MAX  # large Courant numbers: capped

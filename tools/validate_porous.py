@@ -17,7 +17,9 @@ goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and
 measured speed against the Darcy-Forchheimer law. ``--breakwater`` runs
 cases/submerged_breakwater.yaml and plots the free surface at WG1 and WG2 (no measured series
 is in ../shared/reference: the plot is ispher's alone) and the pressure pair across the
-breakwater's weather face. K_p and C_f come from d50 and n by the
+breakwater's weather face, and the velocity fields at five instants 0.2 s apart centred on the
+crest's arrival at the weather face (the thesis's 1.45 ... 2.25 s; its clock's origin is not
+given) in breakwater_velocity.png; the same frames are in particles.xdmf for ParaView. K_p and C_f come from d50 and n by the
 thesis's laws in every case: nothing is fitted to the data compared with.
 """
 from __future__ import annotations
@@ -186,9 +188,13 @@ def breakwater(args):
     s, pr = r["summary"], r["probes"]
     print(status_line(s))
     t = pr["t"]
+    t_crest = {}
     for g in ("WG1", "WG2"):
         k = int(np.nanargmax(pr[g]))
+        t_crest[g] = t[k]
         print(f"{g}: crest {pr[g][k]:.4f} m at {t[k]:.3f} s, trough after it {np.nanmin(pr[g][k:]):.4f} m")
+    t_face = t_crest["WG1"] + (t_crest["WG2"] - t_crest["WG1"]) * (WEATHER_FACE_X - WG_X["WG1"]) / (
+        WG_X["WG2"] - WG_X["WG1"])  # the crest's arrival at the weather face, between the gauges
     late = t > 0.05  # the first sample precedes the first solve
     a, b = pr["P_front"][late], pr["P_front_in"][late]
     dyn = np.nanmax(np.abs(0.5 * (a + b) - 1000.0 * G * (0.106 - 0.03)))
@@ -202,6 +208,61 @@ def breakwater(args):
     save_figure(fig, ax, args.fig_dir or out, "breakwater_gauges.png",
                 title="submerged porous breakwater: free surface 1.8 m before (WG1) and after (WG2) it",
                 xlabel="t (s), from the paddle's start")
+    if t[-1] >= t_face + FIELD_OFFSETS[-1]:
+        velocity_fields(out, Path(args.fig_dir or out), t_face)
+
+
+# the thesis's velocity fields are at t = 1.45, 1.65, 1.85, 2.05, 2.25 s (CASES.md §7) on a clock
+# whose origin it does not give; here: the same five instants 0.2 s apart, centred on the crest's
+# arrival at the weather face (an assumption, stated on the figure)
+FIELD_OFFSETS = (-0.4, -0.2, 0.0, 0.2, 0.4)
+WEATHER_FACE_X, WG_X = 4.0, {"WG1": 2.2, "WG2": 5.8}
+
+
+def particle_frames(out: Path, times):
+    """``(t, x, u, kind)`` of the saved frames nearest ``times`` in ``out``'s particles.xdmf/h5."""
+    import xml.etree.ElementTree as ET
+
+    import h5py
+
+    grids = [(float(g.find("Time").attrib["Value"]), g.attrib["Name"])
+             for g in ET.parse(out / "particles.xdmf").getroot().iter("Grid") if g.find("Time") is not None]
+    frames = []
+    with h5py.File(out / "particles.h5", "r") as f:
+        for want in times:
+            t, name = min(grids, key=lambda g: abs(g[0] - want))
+            grp = f[name]
+            frames.append((t, grp["points"][:, :2], grp["velocity"][:, :2], grp["kind"][:]))
+    return frames
+
+
+def velocity_fields(out: Path, fig_dir: Path, t_face: float, box=(3.7, 4.45, 0.0, 0.17)):
+    """Speed of the fluid particles around the breakwater at ``t_face`` + FIELD_OFFSETS (thesis
+    6.6's figures; ``t_face`` the crest's arrival at the weather face); the same fields are in
+    particles.xdmf for ParaView."""
+    plt = pyplot()
+    x0, x1, y0, y1 = box
+    times = [t_face + dt for dt in FIELD_OFFSETS]
+    fig, axes = plt.subplots(len(times), 1, figsize=(8, 1.6 * len(times)), sharex=True)
+    for ax, (t, x, u, kind) in zip(axes, particle_frames(out, times)):
+        sel = (kind == 0) & (x[:, 0] > x0) & (x[:, 0] < x1) & (x[:, 1] > y0) & (x[:, 1] < y1)
+        speed = np.hypot(u[sel, 0], u[sel, 1])
+        sc = ax.scatter(x[sel, 0], x[sel, 1], c=speed, s=2, cmap="viridis", vmin=0.0, vmax=0.5)
+        q = sel & (np.arange(len(x)) % 7 == 0)
+        ax.quiver(x[q, 0], x[q, 1], u[q, 0], u[q, 1], scale=6.0, width=0.002)
+        ax.add_patch(plt.Rectangle((4.0, 0.0), 0.13, 0.065, fill=False, ec="r", lw=1.0, label="breakwater"))
+        ax.set_ylim(y0, y1)
+        ax.set_aspect("equal")
+        ax.set_ylabel(f"t = {t:.2f} s\ny (m)", fontsize=7)
+    fig.colorbar(sc, ax=list(axes), label="speed (m/s)", shrink=0.6)
+    axes[0].set_title(f"submerged porous breakwater: velocity, crest at the weather face at t = {t_face:.2f} s "
+                      "(thesis: 1.45 ... 2.25 s, origin not given)\narrows: every 7th particle", fontsize=8)
+    axes[-1].set_xlabel("x (m)")
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    path = fig_dir / "breakwater_velocity.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    print(f"wrote {path}")
 
 
 def darcy(_args):
