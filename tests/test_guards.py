@@ -117,3 +117,16 @@ def test_auto_speed_bound_is_ten_free_fall_speeds_over_the_scene_height(make_tan
     guard = StateGuard.from_case(case, build(case)[1])
     assert guard.max_speed == pytest.approx(10 * (2 * 9.81 * 0.6) ** 0.5)
     assert guard.max_speed_auto and guard.stop_on_crossing
+
+
+def test_domain_top_raises_the_left_domain_bound_and_refuses_one_below_the_walls(make_tank):
+    """guards.domain_top lets a splash thrown above twice the scene's height fall back instead of
+    stopping the run (the Robertson bore throws particles 8 m above its reef); a top below the
+    walls is refused at build time (ispher check and run), naming the key."""
+    from ispher.geometry.build import GeometryError, build
+
+    auto = build(make_tank(d0=D0))[1].domain_hi[1]
+    raised = build(make_tank(d0=D0, guards={"domain_top": 5.0}))[1].domain_hi[1]
+    assert raised == pytest.approx(5.0) and 0.6 < auto < 2.0  # walls 0.6 m high
+    with pytest.raises(GeometryError, match="guards.domain_top = 0.3 m lies below"):
+        build(make_tank(d0=D0, guards={"domain_top": 0.3}))

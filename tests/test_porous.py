@@ -259,3 +259,28 @@ def test_fluid_pressure_probe_reads_each_side_of_an_interface():
     assert below.sample(P) == pytest.approx(expect + 1000.0 * G * 0.001, abs=1e-6)
     P.p[:] = np.where(y < 0.2, 500.0, 0.0)  # a jump at the interface
     assert below.sample(P) == pytest.approx(500.0) and above.sample(P) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_time_step_scale_is_the_clear_water_depth_over_a_porous_bed():
+    """sqrt(g H) of the automatic step (thesis 3.20) takes H from the water above the bed: the
+    pores' water is held by the drag. With the bed counted (0.8 m) the step was 0.71 of this,
+    and at that step the constant-rate shift broke the porous bed's solitary wave up
+    (docs/stability.md, "Time step")."""
+    import math
+
+    from conftest import CASES
+    from ispher.case import load_case
+    from ispher.geometry.build import build
+    from ispher.porous.zones import clear_water_height
+
+    case = load_case(CASES / "porous_bed.yaml")
+    _, scene = build(case)
+    assert scene.fluid_height == pytest.approx(0.4, abs=1e-9)  # h0, not h0 + hp
+    # the function on its own: a 0.3 m bed under 0.5 m of water, and the same with no bed
+    d0 = 0.05
+    xs, ys = np.meshgrid(np.arange(0.025, 2.0, d0), np.arange(0.025, 0.8, d0))
+    pts = np.column_stack([xs.ravel(), ys.ravel()])
+    bed = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 0.3], [0.0, 0.3]])
+    assert clear_water_height(pts, [bed], d0) == pytest.approx(0.5, abs=1e-9)
+    assert clear_water_height(pts, [], d0) == pytest.approx(0.8, abs=1e-9)
+    assert math.isclose(clear_water_height(pts[pts[:, 1] < 0.3], [bed], d0), 0.0)

@@ -369,6 +369,12 @@ class Guards(_Model):
         "stop", "What a fluid particle found behind a wall does: stop the run (guard "
         "'wall_crossing', status 'failed') or warn once and go on, counting the particles "
         "that crossed (summary.json wall_crossings).")
+    domain_top: PositiveReal | Literal["auto"] = _field(
+        "auto", "Height above which a fluid particle has left the domain (guard 'left_domain'). "
+        "'auto' is the top of the walls and fluid plus the scene's height again (an open tank's "
+        "splash may rise that far). Raise it where a splash is thrown higher and should fall back "
+        "(a particle thrown up at v rises v^2/(2g)); it must lie above every wall and the fluid.",
+        unit="m", allowed="> 0 or 'auto'")
 
 
 class Output(_Model):

@@ -147,7 +147,14 @@ def build(case) -> tuple[Particles, Scene]:
 
     lo = x.min(axis=0) - 2.0 * h
     hi = x.max(axis=0) + 2.0 * h
-    hi[1] += hi[1] - lo[1]  # open-top tanks: splashes may rise above the walls
+    if case.guards.domain_top == "auto":
+        hi[1] += hi[1] - lo[1]  # open-top tanks: splashes may rise above the walls
+    elif float(case.guards.domain_top) > hi[1]:
+        hi[1] = float(case.guards.domain_top)
+    else:
+        raise GeometryError(f"guards.domain_top = {float(case.guards.domain_top):g} m lies below the walls or "
+                            f"the fluid (with the kernel's reach they stand up to {hi[1]:.4g} m): allowed is a "
+                            "height above that")
     fluid_height = max(b.size[1] for b in case.geometry.fluid_blocks)
     if case.porous is not None and case.porous.zones:
         from ..porous.zones import clear_water_height
