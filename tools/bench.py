@@ -53,6 +53,7 @@ def measure(case_path, sets, end, sample_every=25):
     s = res.summary
     n_steps = s["n_steps"]
     return {"case": case.name, "spacing": case.particles.spacing, "t_end": s["t_end"], "status": s["status"],
+            "reason": s.get("reason"),
             "n_fluid": s["n_fluid"], "n_boundary": s["n_boundary"], "n_steps": n_steps, "wall_s": wall,
             "ms_per_step": 1000 * wall / n_steps, "fluid_particle_steps_per_s": s["n_fluid"] * n_steps / wall,
             "ppe_iterations_mean": s["ppe_iterations_mean"],
@@ -64,6 +65,8 @@ def measure(case_path, sets, end, sample_every=25):
 def report(m, base=None):
     print(f"case {m['case']}: D0 = {m['spacing']} m, to t = {m['t_end']:.3f} s, status {m['status']}, "
           f"numba threads {m['numba_threads']}")
+    if m.get("status") != "ok" and m.get("reason"):
+        print(f"stopped: {m['reason']}")
     print(f"particles: {m['n_fluid']} fluid + {m['n_boundary']} boundary = {m['n_fluid'] + m['n_boundary']}")
     print(f"steps {m['n_steps']}, wall {m['wall_s']:.2f} s, {m['ms_per_step']:.2f} ms/step, "
           f"{m['fluid_particle_steps_per_s'] / 1e6:.3f} M fluid-particle-steps/s, "

@@ -10,7 +10,9 @@ the Darcy-Forchheimer column.
 free-surface profile at t = 0.35, 0.75, 1.15, 1.55, 1.95 s with the laboratory profiles
 (../shared/reference/liu1999_porous_dambreak_olaflow, b2..b6): RMS of the elevation
 difference at the data points, and a plot. ``--bed`` runs cases/porous_bed.yaml and compares
-the crest height H(x) / H_i with Packwood & Peregrine (1980) as the thesis reads it
+the crest height H(x) / H_i, and with ``--control DIR`` (a run of cases/porous_bed_control.yaml,
+the same wave over a solid floor) the ratio H_bed / H_solid gauge by gauge, which takes out
+what the numerics alone do to the wave, with Packwood & Peregrine (1980) as the thesis reads it
 (FORMULAS.md: H/H_i = 1/(1 + C_s H_i x / h0^2), C_s = 0.4 K_h h_p / (C_0 h0)), and the pressure
 pairs 1 mm either side of the interface (difference over the local peak dynamic pressure,
 goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
@@ -139,6 +141,10 @@ def bed(args):
     h0 = 0.8 - h_p
     hi = case.waves.paddle.goring.amplitude
     runs = [(out, "ispher")] + [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in args.also]
+    control = {}
+    if args.control:  # the same wave over a solid floor (cases/porous_bed_control.yaml), gauge by gauge
+        c_rows = crest_heights(load_run(args.control)["probes"], x_bed)
+        control = {round(d, 6): c for d, c in c_rows}
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for folder, label in runs:
@@ -151,11 +157,15 @@ def bed(args):
         dist, crest = rows[:, 0], rows[:, 1]
         theory = packwood_peregrine(dist, hi=hi, h0=h0, hp=h_p, kp=zone.permeability)
         print(f"H_i = {hi} m (paddle target); crest at the first gauge (x = {dist[0] + x_bed:g} m): {crest[0]:.4f} m")
-        print("\n| distance over the bed (m) | H/H_i | H/H(first gauge) | Packwood & Peregrine |\n|---|---|---|---|")
-        for d, c, th in zip(dist, crest, theory):
+        ratio = np.array([c / control.get(round(d, 6), np.nan) for d, c in zip(dist, crest)])
+        print("\n| distance over the bed (m) | H/H_i | H/H(first gauge) | H / H(solid-floor control) | "
+              "Packwood & Peregrine |\n|---|---|---|---|---|")
+        for d, c, q, th in zip(dist, crest, ratio, theory):
             if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
-                print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {th:.3f} |")
+                print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {q:.3f} | {th:.3f} |")
         ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
+        if control:
+            ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H(solid-floor control)")
         pairs = [x for x in (10, 15, 20) if f"P{x}_above" in pr]
         if pairs:
             print("\n| x (m) | peak dynamic pressure above / below (Pa) | peak difference / peak | largest "
@@ -174,7 +184,11 @@ def bed(args):
             label="Packwood & Peregrine (1980), as the thesis reads it")
     ax.plot([36.0], [0.672], "r^", label="thesis SPH at 36 m")
     ax.set_ylabel("H / H_i")
-    ax.set_ylim(0, 1.1)
+    if control:
+        cd = np.array(sorted(control))
+        ax.plot(cd, np.array([control[d] for d in cd]) / hi, "x:", ms=3, color="grey",
+                label="solid-floor control: H/H_i")
+    ax.set_ylim(0, 1.25)
     save_figure(fig, ax, args.fig_dir or out, "porous_bed_attenuation.png",
                 title="solitary wave over a porous bed: crest height against distance",
                 xlabel="distance travelled over the porous bed (m)")
@@ -289,6 +303,9 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--no-run", action="store_true")
     ap.add_argument("--fig-dir", default=None)
+    ap.add_argument("--control", default=None,
+                    help="--bed: the run folder of cases/porous_bed_control.yaml (solid floor); its crest "
+                         "heights divide the bed's, gauge by gauge")
     ap.add_argument("--also", action="append", default=[],
                     help="--bed: another run folder to overlay, DIR or DIR=LABEL (e.g. averaging none)")
     args = ap.parse_args()
