@@ -5,8 +5,9 @@
 
 Runs cases/solitary_runup_house.yaml once per house position h/R (R = 2.52 m, the RANS run-up
 the thesis quotes), by --set geometry.structures.0.elevation=h, into OUT/h{h/R}. Prints, per
-position, the peak of F_house = F/(rho g d^2) on the weather face (raw and as a 0.1 s running
-mean) and its time (t sqrt(g/d), t0 = 0: the crest starts 150 m from the shoreline), against
+position, the peak of F_house = F/(rho g d^2) on the weather face in the first impact (the 2 s
+from the wave's arrival, when the 0.1 s running mean first rises 0.02 above its still-water value;
+raw and as that mean; later peaks, e.g. splash landing, are printed apart) and its time (t sqrt(g/d), t0 = 0: the crest starts 150 m from the shoreline), against
 what the thesis gives: 0.238 (thesis ISPH) and 0.236 (RANS) at h = -R/4; at h/R = 0.75, 0.5,
 0.25, 0 it gives only the errors of its ISPH against RANS (12.3, 3.5, 2.8, 2.3 %), not the
 values, so those positions are reported without a reference. Writes house_forces.png (one
@@ -32,6 +33,8 @@ D, G = 5.0, 9.81
 REF = {-0.25: {"thesis": 0.238, "RANS": 0.236}}
 THESIS_ERROR = {0.75: 12.3, 0.5: 3.5, 0.25: 2.8, 0.0: 2.3}  # % of its ISPH against RANS, sign not given
 MEAN_WINDOW = 0.1  # s
+ARRIVAL_RISE = 0.02  # the wave has arrived when the mean force rises this far above its still-water value
+IMPACT_WINDOW = 2.0  # s from the arrival: the first impact, whose peak the thesis tabulates
 
 
 def folder_for(out: Path, h_over_r: float) -> Path:
@@ -65,11 +68,21 @@ def main():
         r = load_run(folder)
         s, pr = r["summary"], r["probes"]
         t, f = pr["t"], pr["F_house"]
-        tr, fr = peak(t, f, 0.0, t[-1])
-        tm, fm = peak(t, running_mean(t, f, MEAN_WINDOW), 0.0, t[-1])
+        mean = running_mean(t, f, MEAN_WINDOW)
+        still = float(np.median(mean[t < 0.5 * t[-1]]))  # before the wave arrives: the hydrostatic load
+        hit = np.flatnonzero(mean > still + ARRIVAL_RISE)
+        if hit.size == 0:
+            print(f"h = {hr:+.2f} R: the wave has not reached the house by {t[-1]:.2f} s")
+            continue
+        t0 = float(t[hit[0]])  # the first impact's window: IMPACT_WINDOW seconds from the arrival
+        tr, fr = peak(t, f, t0, t0 + IMPACT_WINDOW)
+        tm, fm = peak(t, mean, t0, t0 + IMPACT_WINDOW)
+        tl, fl = peak(t, mean, t0 + IMPACT_WINDOW, t[-1])
         line = (f"h = {hr:+.2f} R ({hr * R_RANS:+.2f} m): {s.get('status')} to {t[-1]:.2f} s "
                 f"({s.get('n_steps')} steps, {s.get('n_fluid')} fluid, {s.get('wall_time_s') or float('nan'):.0f} s wall); "
-                f"peak {fr:.3f} raw at t sqrt(g/d) = {tr / tau:.1f}, {fm:.3f} as a {MEAN_WINDOW:g} s mean at {tm / tau:.1f}")
+                f"still water {still:.4f}; first impact (arrival at t sqrt(g/d) = {t0 / tau:.1f}): peak {fr:.3f} raw "
+                f"at {tr / tau:.1f}, {fm:.3f} as a {MEAN_WINDOW:g} s mean at {tm / tau:.1f}; later: "
+                + (f"{fl:.3f} as a mean at {tl / tau:.1f}" if np.isfinite(fl) else "none"))
         if hr in REF:
             ref = REF[hr]
             line += (f"; thesis {ref['thesis']}, RANS {ref['RANS']}: mean peak {fm / ref['RANS'] - 1:+.1%} of RANS")
