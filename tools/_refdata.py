@@ -157,3 +157,24 @@ def save_figure(fig, axes, fig_dir: str | Path, name: str, *, title: str, xlabel
     plt.close(fig)
     print(f"\nwrote {path}")
     return path
+
+
+def particle_frames(out: str | Path, times=None, fields=()) -> list[dict]:
+    """The saved frames nearest ``times`` (every frame when None) of ``out``'s particles.xdmf/h5,
+    each a dict: ``t``, ``x`` (n, 2), ``u`` (n, 2), ``kind`` and the point arrays named in ``fields``."""
+    import xml.etree.ElementTree as ET
+
+    import h5py
+
+    out = Path(out)
+    grids = [(float(g.find("Time").attrib["Value"]), g.attrib["Name"])
+             for g in ET.parse(out / "particles.xdmf").getroot().iter("Grid") if g.find("Time") is not None]
+    chosen = grids if times is None else [min(grids, key=lambda g: abs(g[0] - want)) for want in times]
+    frames = []
+    with h5py.File(out / "particles.h5", "r") as f:
+        for t, name in chosen:
+            grp = f[name]
+            frame = {"t": t, "x": grp["points"][:, :2], "u": grp["velocity"][:, :2], "kind": grp["kind"][:]}
+            frame.update({k: grp[k][:] for k in fields})
+            frames.append(frame)
+    return frames

@@ -37,7 +37,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
-from _refdata import load_run, pyplot, save_figure  # noqa: E402
+from _refdata import load_run, particle_frames, pyplot, save_figure  # noqa: E402
 
 LIU = ROOT.parent / "shared" / "reference" / "liu1999_porous_dambreak_olaflow"
 LIU_TIMES = {"b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
@@ -233,23 +233,6 @@ FIELD_OFFSETS = (-0.4, -0.2, 0.0, 0.2, 0.4)
 WEATHER_FACE_X, WG_X = 4.0, {"WG1": 2.2, "WG2": 5.8}
 
 
-def particle_frames(out: Path, times):
-    """``(t, x, u, kind)`` of the saved frames nearest ``times`` in ``out``'s particles.xdmf/h5."""
-    import xml.etree.ElementTree as ET
-
-    import h5py
-
-    grids = [(float(g.find("Time").attrib["Value"]), g.attrib["Name"])
-             for g in ET.parse(out / "particles.xdmf").getroot().iter("Grid") if g.find("Time") is not None]
-    frames = []
-    with h5py.File(out / "particles.h5", "r") as f:
-        for want in times:
-            t, name = min(grids, key=lambda g: abs(g[0] - want))
-            grp = f[name]
-            frames.append((t, grp["points"][:, :2], grp["velocity"][:, :2], grp["kind"][:]))
-    return frames
-
-
 def velocity_fields(out: Path, fig_dir: Path, t_face: float, box=(3.7, 4.45, 0.0, 0.17)):
     """Speed of the fluid particles around the breakwater at ``t_face`` + FIELD_OFFSETS (thesis
     6.6's figures; ``t_face`` the crest's arrival at the weather face); the same fields are in
@@ -258,7 +241,8 @@ def velocity_fields(out: Path, fig_dir: Path, t_face: float, box=(3.7, 4.45, 0.0
     x0, x1, y0, y1 = box
     times = [t_face + dt for dt in FIELD_OFFSETS]
     fig, axes = plt.subplots(len(times), 1, figsize=(8, 1.6 * len(times)), sharex=True)
-    for ax, (t, x, u, kind) in zip(axes, particle_frames(out, times)):
+    for ax, fr in zip(axes, particle_frames(out, times)):
+        t, x, u, kind = fr["t"], fr["x"], fr["u"], fr["kind"]
         sel = (kind == 0) & (x[:, 0] > x0) & (x[:, 0] < x1) & (x[:, 1] > y0) & (x[:, 1] < y1)
         speed = np.hypot(u[sel, 0], u[sel, 1])
         sc = ax.scatter(x[sel, 0], x[sel, 1], c=speed, s=2, cmap="viridis", vmin=0.0, vmax=0.5)
