@@ -1,7 +1,7 @@
 """Shared helpers of the dam-break comparison tools (tools/compare_*.py, tools/validate_dam_break.py).
 
 Only what more than one tool needs: where the shared reference data live, reading a CSV
-(ispher's own reader, which skips leading ``#`` lines), running an ``ispher sweep`` and
+(ispher's own reader, which skips leading ``#`` lines), running an ``ispher run`` or ``sweep`` and
 collecting its members, peaks, running means and the RMS error against a reference curve.
 Nothing here is fitted to a reference: the tools print the numbers as they come out.
 """
@@ -37,6 +37,15 @@ def run_sweep(case: str | Path, varies: Sequence[str], *, out: str | Path, sets:
     sweep itself, so a second call only analyses."""
     cmd = [sys.executable, "-m", "ispher", "sweep", str(case), "--jobs", "1", "--out", str(out), "--quiet"]
     cmd += [x for v in varies for x in ("--vary", v)] + [x for s in sets for x in ("--set", s)]
+    print("$", " ".join(cmd[1:]), flush=True)
+    return subprocess.run(cmd, cwd=ROOT, check=False).returncode
+
+
+def run_case(case: str | Path, out: str | Path, sets: Sequence[str] = ()) -> int:
+    """``python -m ispher run CASE --out OUT --quiet --set ...``; returns its exit status (a failed
+    run still leaves its summary and probes for the tool to report)."""
+    cmd = [sys.executable, "-m", "ispher", "run", str(case), "--out", str(out), "--quiet"]
+    cmd += [x for s in sets for x in ("--set", s)]
     print("$", " ".join(cmd[1:]), flush=True)
     return subprocess.run(cmd, cwd=ROOT, check=False).returncode
 
@@ -159,9 +168,9 @@ def save_figure(fig, axes, fig_dir: str | Path, name: str, *, title: str, xlabel
     return path
 
 
-def particle_frames(out: str | Path, times=None, fields=()) -> list[dict]:
+def particle_frames(out: str | Path, times=None) -> list[dict]:
     """The saved frames nearest ``times`` (every frame when None) of ``out``'s particles.xdmf/h5,
-    each a dict: ``t``, ``x`` (n, 2), ``u`` (n, 2), ``kind`` and the point arrays named in ``fields``."""
+    each a dict: ``t``, ``x`` (n, 2), ``u`` (n, 2) and ``kind``."""
     import xml.etree.ElementTree as ET
 
     import h5py
@@ -174,7 +183,5 @@ def particle_frames(out: str | Path, times=None, fields=()) -> list[dict]:
     with h5py.File(out / "particles.h5", "r") as f:
         for t, name in chosen:
             grp = f[name]
-            frame = {"t": t, "x": grp["points"][:, :2], "u": grp["velocity"][:, :2], "kind": grp["kind"][:]}
-            frame.update({k: grp[k][:] for k in fields})
-            frames.append(frame)
+            frames.append({"t": t, "x": grp["points"][:, :2], "u": grp["velocity"][:, :2], "kind": grp["kind"][:]})
     return frames

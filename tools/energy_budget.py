@@ -5,8 +5,8 @@ and the drag dissipation inside porous zones.
 
 For each saved frame (every K-th): KE = sum m |u|^2 / 2 and PE - PE(0) = sum m g (y - y0) over the
 fluid particles outside the porous zones (m = rho0 D0^2, the lattice mass to within its
-calibration), their sum, and, in porous zones (the ``porosity`` point array), the rate at which
-the drag of thesis eq. 6.4 dissipates energy, per unit width: Darcy (mu/K_p) |u|^2 and
+calibration), their sum, and, in porous zones (their polygons, as the engine assigns particles
+to them), the rate at which the drag of thesis eq. 6.4 dissipates energy, per unit width: Darcy (mu/K_p) |u|^2 and
 Forchheimer rho C_f/sqrt(K_p) |u|^3 per unit volume (u the discharge velocity), integrated over
 the zone's particles (volume D0^2 each) and, by the trapezoid rule over the frames, in time.
 
@@ -30,38 +30,40 @@ sys.path.insert(0, str(ROOT / "tools"))
 from _refdata import particle_frames  # noqa: E402
 
 
-def budget(run: Path, every: int = 1) -> list[dict]:
-    """The budget rows of one run folder (its case.yaml gives D0, rho0, nu and the porous zones)."""
+def budget(run: Path) -> list[dict]:
+    """The budget rows of one run folder, one per saved frame (its case.yaml gives D0, rho0, nu
+    and the porous zones)."""
+    from scipy.integrate import cumulative_trapezoid
+
     from ispher.case import load_case
+    from ispher.porous.zones import zone_index
 
     case = load_case(run / "case.yaml")
     d0, rho0, nu = case.particles.spacing, case.fluid.density, case.fluid.viscosity
     g = float(np.linalg.norm(case.fluid.gravity))
     m, vol = rho0 * d0 * d0, d0 * d0
     zones = case.porous.zones if case.porous else []
-    fields = ("porosity",) if zones else ()
-    frames = particle_frames(run, fields=fields)[::every]
+    polygons = [np.asarray(z.polygon, float) for z in zones]
     pe0 = None
     rows = []
-    for fr in frames:
+    for fr in particle_frames(run):
         fluid = fr["kind"] == 0
-        n = fr["porosity"] if zones else np.ones(len(fluid))
-        clear = fluid & (n >= 1.0)
+        zone = zone_index(fr["x"], polygons)  # the engine's own membership (ispher.porous.media)
+        clear = fluid & (zone < 0)
         if pe0 is None:  # particles that cross a zone's outline move between the sums (few, slowly)
             pe0 = m * g * fr["x"][clear, 1].sum()
         u2 = np.einsum("ij,ij->i", fr["u"], fr["u"])
         ke = 0.5 * m * u2[clear].sum()
         pe = m * g * fr["x"][clear, 1].sum() - pe0
         darcy = forch = 0.0
-        for z in zones:  # each zone's own K_p and C_f; particles carry the porosity of their zone
-            inside = fluid & np.isclose(n, z.porosity)
+        for k, z in enumerate(zones):  # each zone's own K_p and C_f
+            inside = fluid & (zone == k)
             darcy += rho0 * nu / z.permeability * u2[inside].sum() * vol
             forch += rho0 * z.cf / math.sqrt(z.permeability) * (u2[inside] ** 1.5).sum() * vol
         rows.append({"t": fr["t"], "ke": ke, "pe": pe, "darcy_w": darcy, "forchheimer_w": forch})
     ts = np.array([r["t"] for r in rows])
     for key in ("darcy", "forchheimer"):
-        w = np.array([r[f"{key}_w"] for r in rows])
-        cum = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(ts))])
+        cum = cumulative_trapezoid([r[f"{key}_w"] for r in rows], ts, initial=0.0)
         for r, c in zip(rows, cum):
             r[f"{key}_j"] = float(c)
     return rows

@@ -15,28 +15,19 @@ with the mixed α instead, which is what can be measured). Writes bore_force.png
 from __future__ import annotations
 
 import argparse
-import subprocess
 import sys
 from pathlib import Path
 
-import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
-from _refdata import add_run_options, load_run, peak, pyplot, running_mean, save_figure  # noqa: E402
+from _refdata import add_run_options, load_run, peak, pyplot, run_case, running_mean, save_figure  # noqa: E402
 
 CASE = ROOT / "cases" / "tsunami_bore_robertson.yaml"
 T_PEAK = {"small": 17.67, "large": 14.63}  # thesis 5.3, s from the start
 THESIS_PURE = {1.0: "+55 to +60 %", 0.0: "-65 to -70 %"}  # thesis 5.3, peak force against the experiment
 LARGE = ["waves.solitary.amplitude=1.064", "particles.spacing=0.1"]
 MEAN_WINDOW = 0.05  # s
-
-
-def run(out: Path, sets):
-    cmd = [sys.executable, "-m", "ispher", "run", str(CASE), "--out", str(out), "--quiet"]
-    cmd += [x for s in sets for x in ("--set", s)]
-    print("$ ispher", " ".join(cmd[3:]), flush=True)
-    subprocess.run(cmd, check=False, cwd=ROOT)
 
 
 def force_peak(folder: Path) -> dict:
@@ -64,7 +55,7 @@ def main():
     folders = {None: out, **{a: out.with_name(f"{out.name}_alpha{a:g}") for a in args.alpha}}
     if not args.no_run:
         for a, folder in folders.items():
-            run(folder, sets + ([] if a is None else [f"ppe.alpha={a:g}"]))
+            run_case(CASE, folder, sets + ([] if a is None else [f"ppe.alpha={a:g}"]))
 
     results = {a: force_peak(folder) for a, folder in folders.items()}
     base = results[None]

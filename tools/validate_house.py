@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -25,7 +24,7 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
-from _refdata import add_run_options, load_run, peak, pyplot, running_mean, save_figure  # noqa: E402
+from _refdata import add_run_options, load_run, peak, pyplot, run_case, running_mean, save_figure  # noqa: E402
 
 CASE = ROOT / "cases" / "solitary_runup_house.yaml"
 R_RANS = 2.52  # m, run-up without the house (thesis 4.3, RANS)
@@ -50,11 +49,7 @@ def main():
     positions = [float(p) for p in args.positions.split(",")]
     if not args.no_run:
         for hr in positions:
-            cmd = [sys.executable, "-m", "ispher", "run", str(CASE), "--out", str(folder_for(out, hr)), "--quiet",
-                   "--set", f"geometry.structures.0.elevation={hr * R_RANS:.4f}"]
-            cmd += [x for s in args.set for x in ("--set", s)]
-            print("$ ispher", " ".join(cmd[3:]), flush=True)
-            subprocess.run(cmd, check=False, cwd=ROOT)
+            run_case(CASE, folder_for(out, hr), [f"geometry.structures.0.elevation={hr * R_RANS:.4f}"] + args.set)
 
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -37,18 +36,11 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
-from _refdata import load_run, particle_frames, pyplot, save_figure  # noqa: E402
+from _refdata import load_run, particle_frames, pyplot, run_case, save_figure  # noqa: E402
 
 LIU = ROOT.parent / "shared" / "reference" / "liu1999_porous_dambreak_olaflow"
 LIU_TIMES = {"b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
 G = 9.81
-
-
-def run(case, out, sets):
-    cmd = [sys.executable, "-m", "ispher", "run", str(case), "--out", str(out), "--quiet"]
-    cmd += [x for s in sets for x in ("--set", s)]
-    print("$", " ".join(cmd[1:]), flush=True)
-    subprocess.run(cmd, check=False, cwd=ROOT)
 
 
 def status_line(s: dict) -> str:
@@ -69,7 +61,7 @@ def gauge_profile(probes, t, prefix="G"):
 def liu(args):
     out = Path(args.out or "out/porous_liu")
     if not args.no_run:
-        run(ROOT / "cases" / "porous_dam_break_liu.yaml", out, args.set)
+        run_case(ROOT / "cases" / "porous_dam_break_liu.yaml", out, args.set)
     r = load_run(out)
     s = r["summary"]
     print(status_line(s))
@@ -133,7 +125,7 @@ def bed(args):
     out = Path(args.out or "out/porous_bed")
     case_path = ROOT / "cases" / "porous_bed.yaml"
     if not args.no_run:
-        run(case_path, out, args.set)
+        run_case(case_path, out, args.set)
     case = load_case(case_path, args.set)
     zone = case.porous.zones[0]
     x_bed = min(p[0] for p in zone.polygon)
@@ -197,18 +189,24 @@ def bed(args):
 def breakwater(args):
     out = Path(args.out or "out/porous_breakwater")
     if not args.no_run:
-        run(ROOT / "cases" / "submerged_breakwater.yaml", out, args.set)
+        run_case(ROOT / "cases" / "submerged_breakwater.yaml", out, args.set)
+    from ispher.case import load_case
+
     r = load_run(out)
     s, pr = r["summary"], r["probes"]
     print(status_line(s))
+    case = load_case(out / "case.yaml")  # the run's own geometry: the breakwater and the gauges
+    block = np.asarray(case.porous.zones[0].polygon, float)
+    gauge_x = {p.name: p.x for p in case.probes if p.type == "gauge"}
     t = pr["t"]
     t_crest = {}
     for g in ("WG1", "WG2"):
         k = int(np.nanargmax(pr[g]))
         t_crest[g] = t[k]
         print(f"{g}: crest {pr[g][k]:.4f} m at {t[k]:.3f} s, trough after it {np.nanmin(pr[g][k:]):.4f} m")
-    t_face = t_crest["WG1"] + (t_crest["WG2"] - t_crest["WG1"]) * (WEATHER_FACE_X - WG_X["WG1"]) / (
-        WG_X["WG2"] - WG_X["WG1"])  # the crest's arrival at the weather face, between the gauges
+    x_face = block[:, 0].min()  # the weather face
+    t_face = t_crest["WG1"] + (t_crest["WG2"] - t_crest["WG1"]) * (x_face - gauge_x["WG1"]) / (
+        gauge_x["WG2"] - gauge_x["WG1"])  # the crest's arrival at the weather face, between the gauges
     late = t > 0.05  # the first sample precedes the first solve
     a, b = pr["P_front"][late], pr["P_front_in"][late]
     dyn = np.nanmax(np.abs(0.5 * (a + b) - 1000.0 * G * (0.106 - 0.03)))
@@ -223,22 +221,22 @@ def breakwater(args):
                 title="submerged porous breakwater: free surface 1.8 m before (WG1) and after (WG2) it",
                 xlabel="t (s), from the paddle's start")
     if t[-1] >= t_face + FIELD_OFFSETS[-1]:
-        velocity_fields(out, Path(args.fig_dir or out), t_face)
+        velocity_fields(out, Path(args.fig_dir or out), t_face, block)
 
 
 # the thesis's velocity fields are at t = 1.45, 1.65, 1.85, 2.05, 2.25 s (CASES.md §7) on a clock
 # whose origin it does not give; here: the same five instants 0.2 s apart, centred on the crest's
 # arrival at the weather face (an assumption, stated on the figure)
 FIELD_OFFSETS = (-0.4, -0.2, 0.0, 0.2, 0.4)
-WEATHER_FACE_X, WG_X = 4.0, {"WG1": 2.2, "WG2": 5.8}
 
 
-def velocity_fields(out: Path, fig_dir: Path, t_face: float, box=(3.7, 4.45, 0.0, 0.17)):
-    """Speed of the fluid particles around the breakwater at ``t_face`` + FIELD_OFFSETS (thesis
-    6.6's figures; ``t_face`` the crest's arrival at the weather face); the same fields are in
-    particles.xdmf for ParaView."""
+def velocity_fields(out: Path, fig_dir: Path, t_face: float, block: np.ndarray):
+    """Speed of the fluid particles around the breakwater (outline ``block``) at ``t_face`` +
+    FIELD_OFFSETS (thesis 6.6's figures; ``t_face`` the crest's arrival at the weather face),
+    from 0.3 m before the block to 0.32 m after it; the same fields are in particles.xdmf for
+    ParaView."""
     plt = pyplot()
-    x0, x1, y0, y1 = box
+    x0, x1, y0, y1 = block[:, 0].min() - 0.3, block[:, 0].max() + 0.32, 0.0, 0.17
     times = [t_face + dt for dt in FIELD_OFFSETS]
     fig, axes = plt.subplots(len(times), 1, figsize=(8, 1.6 * len(times)), sharex=True)
     for ax, fr in zip(axes, particle_frames(out, times)):
@@ -248,7 +246,7 @@ def velocity_fields(out: Path, fig_dir: Path, t_face: float, box=(3.7, 4.45, 0.0
         sc = ax.scatter(x[sel, 0], x[sel, 1], c=speed, s=2, cmap="viridis", vmin=0.0, vmax=0.5)
         q = sel & (np.arange(len(x)) % 7 == 0)
         ax.quiver(x[q, 0], x[q, 1], u[q, 0], u[q, 1], scale=6.0, width=0.002)
-        ax.add_patch(plt.Rectangle((4.0, 0.0), 0.13, 0.065, fill=False, ec="r", lw=1.0, label="breakwater"))
+        ax.add_patch(plt.Polygon(block, closed=True, fill=False, ec="r", lw=1.0, label="breakwater"))
         ax.set_ylim(y0, y1)
         ax.set_aspect("equal")
         ax.set_ylabel(f"t = {t:.2f} s\ny (m)", fontsize=7)

@@ -28,7 +28,6 @@ against sech^2. Writes PNGs into --out. Nothing here is tuned to pass.
 import argparse
 import json
 import math
-import subprocess
 import sys
 from pathlib import Path
 
@@ -36,13 +35,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-
-
-def run(case, out, sets):
-    cmd = [sys.executable, "-m", "ispher", "run", str(case), "--out", str(out), "--quiet"]
-    cmd += [x for s in sets for x in ("--set", s)]
-    print("$", " ".join(cmd[1:]), flush=True)
-    subprocess.run(cmd, check=False, cwd=ROOT)
+sys.path.insert(0, str(ROOT / "tools"))
+from _refdata import run_case  # noqa: E402
 
 
 def load(out):
@@ -81,7 +75,7 @@ def flat(args, out):
     A, d, g = sol.amplitude, sol.depth, float(np.linalg.norm(case.fluid.gravity))
     c_th, k = celerity(A, d, g), wave_number(A, d)
     if not args.no_run:
-        run(case_file, out, args.set)
+        run_case(case_file, out, args.set)
     s, data = load(out)
     gauges = {p.name: p.x for p in case.probes if p.type == "gauge" and p.name.startswith("G") and p.name[1:].isdigit()}
     t = data["t"]
@@ -151,11 +145,11 @@ def reflection(args, out, baseline):
     ref_out = Path(args.reference) if args.reference else ROOT / "out" / "validate_solitary_reflection_reference"
     ref_out.mkdir(parents=True, exist_ok=True)
     if not args.no_run:
-        run(case_file, out, sets)
+        run_case(case_file, out, sets)
     if not (ref_out / "summary.json").exists() or args.rerun_reference:
         if args.no_run:
             raise SystemExit(f"no reference run in {ref_out}; run without --no-run")
-        run(case_file, ref_out, ref_sets)
+        run_case(case_file, ref_out, ref_sets)
     s, data = load(out)
     s_ref, data_ref = load(ref_out)
     from ispher.case import load_case as _load
