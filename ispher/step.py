@@ -40,6 +40,12 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
   break, D0 = 0.006 m, from a checkpoint at 0.65 s: blow-up at 0.78 s with 2 passes,
   v_max <= 4.6 m/s to 0.80 s without). Boundary particles above the surface ("dry",
   less than half of their fluid side filled and no fluid particle within 1.2 D0) are air.
+* Spray (``SPRAY_SUPPORT``): a fluid particle with fewer than half a full support's
+  neighbours within 2h (10 of 20 at h = 1.3 D0; a particle of a flat surface has 12, a
+  90-degree corner 7) is flagged surface and held at P = 0, so a droplet flies
+  ballistically. Without it, the PPE of a 9-particle droplet (ghosts built for a flat
+  half-plane) gave it pressures of +-1.5 MPa and 40-78 m/s, and the DualSPHysics dam break
+  stopped at 0.744 s (speed guard); with it that run passes its first wall impact.
 * Dummy pressure (``DUMMY_PRESSURE``): ``P_w + rho0 g . (x_d - x_w)``, the Neumann
   condition of a fixed wall under gravity, instead of ``P_w``.
 * Hydrostatic balance of the source (``WELL_BALANCED``). At rest ``u* = g dt`` and the
@@ -105,6 +111,13 @@ class PhaseTimer:
         t1 = time.perf_counter()
         self.seconds[phase] = self.seconds.get(phase, 0.0) + (t1 - t0)
         return t1
+
+
+def lattice_neighbours(radius: float) -> int:
+    """Neighbours of a square-lattice site closer than ``radius`` (in lattice spacings)."""
+    k = int(np.ceil(radius))
+    i, j = np.meshgrid(np.arange(-k, k + 1), np.arange(-k, k + 1))
+    return int(((i * i + j * j) < radius * radius).sum()) - 1
 
 
 def half_plane_tables(h, norm, eta2, rho0, n=1600):
@@ -194,6 +207,10 @@ class ISPHStep:
     #: flat surface has 0.990; near 1 the distance d(S) is ill-posed)
     GHOST_S0 = 0.990
     GHOST_S1 = 0.9995
+    #: spray: a fluid particle with fewer neighbours within 2h than this fraction of a full
+    #: support's (the square lattice's: 20 at h = 1.3 D0; a flat surface's particle has 12) is
+    #: P = 0 and flagged surface, so a droplet flies ballistically (0 = off)
+    SPRAY_SUPPORT = 0.5
 
     def __init__(self, case, particles, scene):
         self.case = case
@@ -237,6 +254,7 @@ class ISPHStep:
             raise ValueError("ISPHStep.FREE_SURFACE = 'ghost' needs GRADIENT = 'renormalised' "
                              "(the ghost moments enter the corrected gradient)")
         self.shift = float(self.SHIFT)
+        self.spray_neighbours = self.SPRAY_SUPPORT * lattice_neighbours(2.0 * self.h / scene.spacing)
         self.hs = self.SHIFT_H * scene.spacing
         self.norm_s = kernel_norm(self.hs)
         self.tab = half_plane_tables(self.h, self.norm, self.eta2, self.rho0)
@@ -503,7 +521,11 @@ class ISPHStep:
             dry = (s_f[nf:] < 0.5 * np.maximum(1.0 - s_b[nf:], 1e-12)) & ~touch[nf:]
             skip[nf:nc] = dry
             skip[nc:] = dry[P.wall_of[nc - nf:] - nf]
-        S, gs = ops.support_moments(x, self.volume0, skip, nc, offsets, indices, h, norm)
+        S, gs, count = ops.support_moments(x, self.volume0, skip, nc, offsets, indices, h, norm)
+        spray = np.zeros(nc, np.bool_)
+        if self.spray_neighbours > 0:
+            spray[:nf] = count[:nf] < self.spray_neighbours
+            surface |= spray  # in place: the step's surface flags
         nrm = -gs / np.maximum(np.linalg.norm(gs, axis=1), 1e-300)[:, None]
         near = ops.near_flagged(x, surface, nf, nc, offsets, indices, 2.0 * h)
         out["near"] = near
@@ -513,7 +535,7 @@ class ISPHStep:
             return out
         tab = self.tab
         d = np.interp(S, tab["S"], tab["d"])
-        dirichlet = ((S <= 0.5) | (d <= self.GHOST_DMIN * h)) & ~skip[:nc]
+        dirichlet = ((S <= 0.5) | (d <= self.GHOST_DMIN * h) | spray) & ~skip[:nc]
         z = np.clip((self.GHOST_S1 - S) / (self.GHOST_S1 - self.GHOST_S0), 0.0, 1.0)
         taper = z * z * (3.0 - 2.0 * z)
         cut = near & ~dirichlet & ~skip[:nc] & (taper > 0.0)

@@ -28,6 +28,10 @@ T_PEAK = {"small": 17.67, "large": 14.63}  # thesis 5.3, s from the start
 THESIS_PURE = {1.0: "+55 to +60 %", 0.0: "-65 to -70 %"}  # thesis 5.3, peak force against the experiment
 LARGE = ["waves.solitary.amplitude=1.064", "particles.spacing=0.1"]
 MEAN_WINDOW = 0.05  # s
+# the start-up transient (the standing water at the wall settling under the PPE's first steps,
+# 575 N/m at 0.05 s against the hydrostatic 441 N/m) is no impact: the bore needs more than 5 s
+# to travel from the wave maker to the wall, so peaks are taken after this time
+STARTUP = 1.0  # s
 
 
 def force_peak(folder: Path) -> dict:
@@ -35,8 +39,8 @@ def force_peak(folder: Path) -> dict:
     r = load_run(folder)
     s, pr = r["summary"], r["probes"]
     t, f = pr["t"], pr["F_wall"]
-    t_raw, f_raw = peak(t, f, 0.0, t[-1])
-    t_mean, f_mean = peak(t, running_mean(t, f, MEAN_WINDOW), 0.0, t[-1])
+    t_raw, f_raw = peak(t, f, STARTUP, t[-1])
+    t_mean, f_mean = peak(t, running_mean(t, f, MEAN_WINDOW), STARTUP, t[-1])
     return {"status": s.get("status"), "reason": s.get("reason"), "t_end": float(t[-1]),
             "steps": s.get("n_steps"), "wall_s": s.get("wall_time_s"), "n_fluid": s.get("n_fluid"),
             "t": t, "f": f, "raw": (t_raw, f_raw), "mean": (t_mean, f_mean)}

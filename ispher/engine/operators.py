@@ -298,14 +298,16 @@ def near_flagged(x, flag, n_fluid, n_centre, offsets, indices, radius):
 
 @jit_parallel
 def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
-    """Shepard sum and its gradient over the kernel support present around each centre.
+    """Shepard sum, its gradient and the neighbour count over the kernel support present around each centre.
 
-    ``S_a = sum_b V_b W_ab`` (self included; 1 with full support) and
+    ``S_a = sum_b V_b W_ab`` (self included; 1 with full support),
     ``grad S_a = sum_b V_b grad_a W_ab``, which points into the fluid where the support
-    is cut by a free surface. Neighbours with ``skip[b]`` set are absent.
+    is cut by a free surface, and the number of neighbours within 2h (self excluded; 20 on a
+    full square lattice at h = 1.3 D0). Neighbours with ``skip[b]`` set are absent.
     """
     sh = np.zeros(n_centre)
     gs = np.zeros((n_centre, 2))
+    count = np.zeros(n_centre, np.int64)
     w0 = w_cubic(0.0, h, norm)
     for a in prange(n_centre):
         s = volume[a] * w0
@@ -324,10 +326,11 @@ def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
             f = volume[b] * dwdr_cubic(r, h, norm) / r
             gx += f * dx
             gy += f * dy
+            count[a] += 1
         sh[a] = s
         gs[a, 0] = gx
         gs[a, 1] = gy
-    return sh, gs
+    return sh, gs, count
 
 
 #: smallest eigenvalue of the gradient-correction moment matrix, as a fraction of the largest
