@@ -5,7 +5,8 @@ message that says what was seen and what to try:
 
 - ``non_finite``: a fluid position or velocity, or a pressure, is NaN or Inf (step);
 - ``speed_limit``: a fluid speed exceeds ``guards.max_speed`` (step);
-- ``left_domain``: a fluid particle is outside the scene's domain box (step);
+- ``left_domain``: a fluid particle is outside the scene's domain box (step); with
+  ``guards.escaped: remove`` one that left above the box's floor is removed instead;
 - ``wall_crossing``: a fluid particle is behind a wall, with ``guards.wall_crossing: stop``;
   ``warn`` counts it (``summary.json: wall_crossings``) and goes on (step);
 - ``ppe_not_converged``: the PCG solve missed ``ppe.tol``, with ``ppe.on_failure: stop`` (step);
@@ -64,22 +65,25 @@ class StateGuard:
     max_speed: float
     max_speed_auto: bool
     stop_on_crossing: bool
+    remove_escaped: bool = False
 
     @classmethod
     def from_case(cls, case, scene) -> "StateGuard":
         auto = case.guards.max_speed == "auto"
         vmax = auto_max_speed(case, scene) if auto else float(case.guards.max_speed)
         return cls(np.asarray(scene.domain_lo, float), np.asarray(scene.domain_hi, float), vmax, auto,
-                   case.guards.wall_crossing == "stop")
+                   case.guards.wall_crossing == "stop", case.guards.escaped == "remove")
 
-    def check(self, *, x, u, p, ids, dt: float, crossing) -> None:
+    def check(self, *, x, u, p, ids, dt: float, crossing, removed=None) -> None:
         """Raise :class:`SimulationFailed` if the new state fails a guard.
 
         ``x``, ``u``: (n_fluid, 2) new fluid positions and velocities; ``p``: new pressures
         (all particles); ``ids``: particle ids of the fluid rows; ``crossing``: fluid rows
-        newly found behind a wall.
+        newly found behind a wall; ``removed``: rows out of the flow. A row that escapes here
+        (in the shift, after :meth:`check_state`) is outside the domain, without neighbours, and is
+        parked by the next step's :meth:`check_state`.
         """
-        self.check_state(x=x, u=u, p=p, ids=ids, dt=dt)
+        self.check_state(x=x, u=u, p=p, ids=ids, dt=dt, removed=removed)
         if self.stop_on_crossing and len(crossing):
             k = int(crossing[0])
             raise SimulationFailed(
@@ -89,9 +93,13 @@ class StateGuard:
                 "(boundaries.wall_spacing_ratio < 1, thesis 3.6.1.2) or more boundaries.dummy_layers; "
                 "guards.wall_crossing: warn counts crossings and goes on.")
 
-    def check_state(self, *, x, u, p, ids, dt: float) -> None:
+    def check_state(self, *, x, u, p, ids, dt: float, removed=None) -> np.ndarray:
         """The guards that need no neighbours (finite, speed, domain): to run before a neighbour
-        list is built at ``x``, which NaNs or a particle far away would break."""
+        list is built at ``x``, which NaNs or a particle far away would break.
+
+        ``removed``: fluid rows already out of the flow (parked), not checked for the domain.
+        Returns the fluid rows that escaped above the domain's floor with ``remove_escaped``
+        (the caller parks them); empty otherwise."""
         for name, arr in (("position", x), ("velocity", u), ("pressure", p)):
             bad = ~np.isfinite(arr)
             if bad.any():
@@ -114,14 +122,24 @@ class StateGuard:
                 "Try a smaller time.cfl, ppe.alpha closer to 0 or a finer particles.spacing; raise "
                 "guards.max_speed if such speeds are physical in this case.")
         lo, hi = self.lo, self.hi
-        out = np.flatnonzero(((x < lo) | (x > hi)).any(axis=1))
+        outside = ((x < lo) | (x > hi)).any(axis=1)
+        if removed is not None:
+            outside &= ~removed
+        escaped = np.zeros(0, np.int64)
+        if self.remove_escaped:
+            up = outside & (x[:, 1] >= lo[1])
+            escaped = np.flatnonzero(up)
+            outside &= ~up
+        out = np.flatnonzero(outside)
         if out.size:
             raise SimulationFailed(
                 "left_domain",
                 f"{out.size} fluid particles left the domain [{lo[0]:.3g}, {hi[0]:.3g}] x [{lo[1]:.3g}, "
                 f"{hi[1]:.3g}] m (first: id {int(ids[out[0]])} at {_point(x[out[0]])}). A particle escapes "
                 "through a wall (try a smaller time.cfl or more boundaries.dummy_layers) or over the top of "
-                "an open tank (make the walls taller if the flow really goes there).")
+                "an open tank (make the walls taller if the flow really goes there, or set guards.escaped: "
+                "remove to let a splash leave the flow).")
+        return escaped
 
 
 def _point(x) -> str:

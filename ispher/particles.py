@@ -12,10 +12,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-FLUID, WALL, DUMMY, MOVING = 0, 1, 2, 3
+FLUID, WALL, DUMMY, MOVING, REMOVED = 0, 1, 2, 3, 4
 #: ``moving`` (3): wall and dummy particles of a moving wall (a piston wave maker); they
-#: keep their place in the wall | dummy blocks, so ``index < n_centre`` still tells which
-KIND_CODES = {"fluid": FLUID, "wall": WALL, "dummy": DUMMY, "moving": MOVING}
+#: keep their place in the wall | dummy blocks, so ``index < n_centre`` still tells which.
+#: ``removed`` (4): a fluid particle that left the domain over the walls with
+#: ``guards.escaped: remove``; it keeps its row (every index stays valid), parked at rest
+#: outside the domain where it has no neighbours (``ISPHStep.park``)
+KIND_CODES = {"fluid": FLUID, "wall": WALL, "dummy": DUMMY, "moving": MOVING, "removed": REMOVED}
 
 
 @dataclass

@@ -134,6 +134,7 @@ class Simulation:
         self.resumed_from = None
         self._stop_requested = False
         self._warned_crossing = False
+        self._warned_removed = False
         self._frame_t = None  # time of the last particle frame written
         self.checkpoint_t = None  # time of the checkpoint in out_dir, if any
         if resume:
@@ -281,6 +282,11 @@ class Simulation:
                         f"{report.v_max:.3g} m/s. Try a smaller time.cfl or ppe.alpha closer to 0, or set "
                         "guards.max_speed to the fastest physical speed of the case so that the run stops "
                         "when the flow first becomes unphysical.")
+                if report.new_removed and not self._warned_removed:
+                    self._warned_removed = True
+                    print(f"ispher: warning: {report.new_removed} fluid particles left the domain at "
+                          f"t = {self.t:.5f} s and were removed from the flow (guards.escaped: remove; "
+                          "the count is summary.json particles_removed)", file=sys.stderr)
                 if report.new_crossings and not self._warned_crossing:
                     self._warned_crossing = True
                     print(f"ispher: warning: {report.new_crossings} fluid particles crossed a wall at "
@@ -324,6 +330,7 @@ class Simulation:
             diagnostics=diag_max, wall_crossings=self.stepper.wall_crossings, timing=timing,
             extra={"case": case.name, "ispher_version": __version__, "guard": guard,
                    "wall_contacts": self.stepper.wall_contacts,
+                   "particles_removed": self.stepper.particles_removed,
                    "resumed_from": self.resumed_from, "checkpoint_t": self.checkpoint_t,
                    "n_wall": P.n_wall, "n_dummy": P.n - P.n_centre, "alpha": case.ppe.alpha,
                    "alpha_source": case.ppe.alpha_source,

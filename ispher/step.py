@@ -84,6 +84,7 @@ from .guards import SimulationFailed, StateGuard
 from .porous.interface import interface_average
 from .porous.media import runtime_porous
 from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
+from .particles import REMOVED
 from .ppe.solver import PPESolver
 from .waves import runtime_waves
 
@@ -100,6 +101,7 @@ class StepReport:
     v_max: float
     new_crossings: int
     wall_contacts: int = 0
+    new_removed: int = 0
 
 
 @dataclass
@@ -342,6 +344,9 @@ class ISPHStep:
             acc_sps, self.nu_t_max = sps_acceleration(x, u, self.volume0, nf, nc, offsets, indices, h, norm, sps.cs,
                                                       sps.ci, sps.mixing_length_ratio * self.scene.spacing)
             acc += acc_sps
+        removed = (P.kind[:nf] == REMOVED) if self.guard.remove_escaped else None
+        if removed is not None and removed.any():
+            acc[removed] = 0.0  # parked out of the flow: at rest
         u_star = u.copy()
         u_star[:nf] += acc * dt
         if porous is not None:  # Darcy-Forchheimer drag, implicit: u* = (u + dt a) / (1 + dt D)
@@ -450,7 +455,12 @@ class ISPHStep:
         x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
         t0 = self.timer.add("operators", t0)
 
-        self.guard.check_state(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt)
+        escaped = self.guard.check_state(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt,
+                                         removed=removed)
+        if escaped.size:
+            self.park(x_new, u_new, escaped, removed)
+            removed = removed.copy()
+            removed[escaped] = True
         offsets, indices = self._list_for(x_new)
         if self.shift > 0.0 or self.SHIFT_VELOCITY > 0.0:
             t0 = time.perf_counter()
@@ -477,7 +487,8 @@ class ISPHStep:
         crossing = np.flatnonzero((side < 0.0) & ~self.crossed[P.id[:nf]])  # fluid rows, newly behind a wall
         t0 = self.timer.add("operators", t0)
 
-        self.guard.check(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt, crossing=crossing)
+        self.guard.check(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt, crossing=crossing,
+                         removed=removed)
         self.crossed[P.id[:nf][crossing]] = True
         new_cross = int(crossing.size)
 
@@ -487,12 +498,32 @@ class ISPHStep:
         P.p[:] = p_new
         P.rho[:nc] = rho_new
         P.free_surface[:nc] = surface
+        P.kind[escaped] = REMOVED
         self.wall_contacts += n_contact
         v_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])))) if nf else 0.0
         return StepReport(res.iterations, res.residual, res.converged, int(active.sum()),
-                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross, n_contact)
+                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross, n_contact, int(escaped.size))
 
     # -- pieces of the step -----------------------------------------------
+    #: parked particles sit this many smoothing lengths apart (no two are neighbours)
+    PARK_PITCH = 3.0
+    PARK_ROW = 32
+
+    def park(self, x, u, rows, removed):
+        """Take fluid ``rows`` out of the flow (``guards.escaped: remove``): at rest, each on its own
+        place of a grid 1 m below and left of the domain box, ``PARK_PITCH`` h apart, so that they
+        have no neighbours (no pressure, no shift, no effect on any probe) and keep their rows."""
+        k = int(removed.sum()) + np.arange(rows.size)
+        pitch = self.PARK_PITCH * self.h
+        lo = self.guard.lo
+        x[rows, 0] = lo[0] - 1.0 - pitch * (k % self.PARK_ROW)
+        x[rows, 1] = lo[1] - 1.0 - pitch * (k // self.PARK_ROW)
+        u[rows] = 0.0
+
+    @property
+    def particles_removed(self) -> int:
+        return int((self.P.kind[:self.P.n_fluid] == REMOVED).sum())
+
     def _surface_model(self, x, offsets, indices, surface):
         """Dirichlet rows, dry boundary particles, ghost terms and surface normals at ``x``.
 

@@ -109,6 +109,32 @@ def test_wall_crossing_warn_counts_and_goes_on(tmp_path):
     assert s["status"] == "ok" and s["wall_crossings"] == 1
 
 
+def test_escaped_remove_takes_water_thrown_over_the_top_out_of_the_flow_and_goes_on(tmp_path):
+    """guards.escaped: remove - the left_domain scene (gravity pointing up, the water leaves the
+    open tank through its top) runs to its end: each particle that leaves is parked at rest
+    outside the domain, written with kind 4, counted in summary.json, and warned about once."""
+    sys.path.insert(0, str(ROOT / "tools"))
+    from _refdata import particle_frames
+
+    data = CASES["left_domain"][0]
+    r, out = run_cli(tmp_path, data, "--set", "guards.escaped=remove")
+    assert r.returncode == 0, r.stderr
+    assert "were removed from the flow (guards.escaped: remove" in r.stderr
+    s = summary(out)
+    n = s["n_fluid"]
+    assert s["status"] == "ok" and s["t_end"] == pytest.approx(1.0) and s["particles_removed"] == n
+    frames = particle_frames(out)
+    kinds = [int((fr["kind"] == 4).sum()) for fr in frames]
+    x, u = frames[-1]["x"][:n], frames[-1]["u"][:n]  # the fluid rows come first
+    assert kinds[0] == 0 and kinds[-1] == n and all(b >= a for a, b in zip(kinds, kinds[1:]))  # none comes back
+    assert (x[:, 1] < -1.0).all() and (u == 0.0).all()  # parked below the domain, at rest
+
+
+def test_escaped_particles_stop_the_run_by_default(tmp_path):
+    r, out = run_cli(tmp_path, CASES["left_domain"][0])
+    assert r.returncode == 1 and "guards.escaped: remove" in r.stderr
+
+
 def test_auto_speed_bound_is_ten_free_fall_speeds_over_the_scene_height(make_tank):
     from ispher.geometry.build import build
     from ispher.guards import StateGuard

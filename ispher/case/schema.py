@@ -369,6 +369,11 @@ class Guards(_Model):
         "stop", "What a fluid particle found behind a wall does: stop the run (guard "
         "'wall_crossing', status 'failed') or warn once and go on, counting the particles "
         "that crossed (summary.json wall_crossings).")
+    escaped: Literal["stop", "remove"] = _field(
+        "stop", "What a fluid particle that leaves the domain above its floor (a splash thrown over "
+        "a wall or above guards.domain_top) does: stop the run (guard 'left_domain') or leave the "
+        "flow: it is parked at rest outside the domain, written with kind 4 ('removed') and counted "
+        "(summary.json particles_removed). A particle leaving through the floor always stops the run.")
     domain_top: PositiveReal | Literal["auto"] = _field(
         "auto", "Height above which a fluid particle has left the domain (guard 'left_domain'). "
         "'auto' is the top of the walls and fluid plus the scene's height again (an open tank's "
