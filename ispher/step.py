@@ -46,6 +46,11 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
   ballistically. Without it, the PPE of a 9-particle droplet (ghosts built for a flat
   half-plane) gave it pressures of +-1.5 MPa and 40-78 m/s, and the DualSPHysics dam break
   stopped at 0.744 s (speed guard); with it that run passes its first wall impact.
+* Spray time step (``SPRAY_COURANT``): the Courant limit takes the bulk's fastest particle
+  at ``time.cfl`` and the spray's at 0.5 (a ballistic particle may move D0/2 per step). The
+  Robertson bore's spray at 15 m/s held Δt at 5.7e-4 s against 1.5e-3 s now; the
+  DualSPHysics dam break's run-up jet is bulk (it has the wall's particles as neighbours), so
+  there it gains 1.3x fewer steps only.
 * Dummy pressure (``DUMMY_PRESSURE``): ``P_w + rho0 g . (x_d - x_w)``, the Neumann
   condition of a fixed wall under gravity, instead of ``P_w``.
 * Hydrostatic balance of the source (``WELL_BALANCED``). At rest ``u* = g dt`` and the
@@ -102,6 +107,9 @@ class StepReport:
     new_crossings: int
     wall_contacts: int = 0
     new_removed: int = 0
+    #: the speed the Courant limit uses: ``v_max`` without the spray, whose own limit is
+    #: ``ISPHStep.SPRAY_COURANT`` (None: ``v_max``)
+    v_courant: float | None = None
 
 
 @dataclass
@@ -213,6 +221,9 @@ class ISPHStep:
     #: support's (the square lattice's: 20 at h = 1.3 D0; a flat surface's particle has 12) is
     #: P = 0 and flagged surface, so a droplet flies ballistically (0 = off)
     SPRAY_SUPPORT = 0.5
+    #: Courant number of the spray (ballistic, P = 0): its fastest particle may move this many D0
+    #: per step; the bulk keeps time.cfl (applied when larger than time.cfl; 0 = spray counts as bulk)
+    SPRAY_COURANT = 0.5
 
     def __init__(self, case, particles, scene):
         self.case = case
@@ -229,6 +240,7 @@ class ISPHStep:
         self.nu_t_max = 0.0  # largest eddy viscosity of the last step (the run's viscous dt limit)
         self.no_slip = bool(case.boundaries.no_slip)
         self.alpha = float(case.ppe.alpha)
+        self.cfl = float(case.time.cfl)
         self.compression_only = case.ppe.density_source == "compression"
         self.beta = case.free_surface.beta
         self.div_r_min = case.free_surface.div_r
@@ -500,9 +512,17 @@ class ISPHStep:
         P.free_surface[:nc] = surface
         P.kind[escaped] = REMOVED
         self.wall_contacts += n_contact
-        v_max = float(np.sqrt(np.max(np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])))) if nf else 0.0
+        speed2 = np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])
+        v_max = float(np.sqrt(np.max(speed2))) if nf else 0.0
+        v_courant = v_max
+        spray = sf["spray"][:nf]
+        if self.SPRAY_COURANT > self.cfl and spray.any() and not spray.all():
+            # ballistic spray need not hold the bulk's Courant number: its own is SPRAY_COURANT
+            v_courant = max(float(np.sqrt(np.max(speed2[~spray]))),
+                            float(np.sqrt(np.max(speed2[spray]))) * self.cfl / self.SPRAY_COURANT)
         return StepReport(res.iterations, res.residual, res.converged, int(active.sum()),
-                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross, n_contact, int(escaped.size))
+                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross, n_contact, int(escaped.size),
+                          v_courant)
 
     # -- pieces of the step -----------------------------------------------
     #: parked particles sit this many smoothing lengths apart (no two are neighbours)
@@ -561,6 +581,7 @@ class ISPHStep:
         near = ops.near_flagged(x, surface, nf, nc, offsets, indices, 2.0 * h)
         out["near"] = near
         out["nrm"] = nrm
+        out["spray"] = spray
         if self.FREE_SURFACE == "dirichlet":
             out["dirichlet"] = surface.copy()
             return out
