@@ -17,10 +17,10 @@
 # alpha: the thesis compares alpha = 1 (+55-60 % peak force) and alpha = 0 (-65-70 %)
 # with its mixed value: --set ppe.alpha=1 | 0. Peak force at t = 17.67 s (small) and
 # 14.63 s (large) after the start (thesis).
-# Known failure (2026-12-15, alpha = 0.05): the wave breaks onto the reef edge at 6-7 s and the
-# PPE throws free-surface particles off at 9-15 m/s; the run stops at 8.06 s (left_domain, one
-# particle 8.5 m above the reef) before the bore reaches the wall. --set guards.domain_top=40 lets
-# such a splash fall back, but one then flies over the 5 m end wall at 9.35 s. README, issue 4.
+# Spray thrown over the 5 m walls by the breaking bore leaves the flow (guards.escaped: remove);
+# before the spray rule (ISPHStep.SPRAY_SUPPORT) and this key the run stopped at 8.06 s and
+# 9.35 s on such particles. With them it reaches 19.5 s: the bore hits the wall at 13.5 s
+# (README, issue 4).
 name: tsunami_bore_robertson
 description: Solitary wave shoaling over a 1:12 slope onto a reef and hitting a vertical wall (thesis 5.3).
 particles:
@@ -37,6 +37,8 @@ ppe:
   alpha: 0.05   # chosen: the thesis's mixed-source weight for this scene was not found in its text
 time:
   end: 25.0
+guards:
+  escaped: remove
 output:
   interval: 0.25
 probes:
