@@ -49,7 +49,7 @@ def _runaway_velocity():
         report = original(self, dt)
         calls["n"] += 1
         if calls["n"] >= FAULT_FROM_STEP:
-            report = dataclasses.replace(report, v_max=1e9)
+            report = dataclasses.replace(report, v_max=1e9, v_courant=1e9)
         return report
 
     step.ISPHStep.advance = advance
