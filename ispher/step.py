@@ -353,7 +353,9 @@ class ISPHStep:
                                          self.nu, self.eta2, self.no_slip)
         if self.turbulence:
             sps = self.turbulence
-            acc_sps, self.nu_t_max = sps_acceleration(x, u, self.volume0, nf, nc, offsets, indices, h, norm, sps.cs,
+            # the neighbours the SPS terms see: fluid and walls (no-slip), or the fluid only
+            n_sps = nc if sps.wall_strain == "no_slip" else nf
+            acc_sps, self.nu_t_max = sps_acceleration(x, u, self.volume0, nf, n_sps, offsets, indices, h, norm, sps.cs,
                                                       sps.ci, sps.mixing_length_ratio * self.scene.spacing)
             acc += acc_sps
         removed = (P.kind[:nf] == REMOVED) if self.guard.remove_escaped else None

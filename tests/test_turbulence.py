@@ -219,3 +219,30 @@ def test_eddy_viscosity_enters_the_viscous_time_step_limit(make_tank):
     assert sim._next_dt(dt, 1e-6) == pytest.approx(min(1.1 * dt, sim.dt_max))
     sim.stepper.nu_t_max = 0.1 * 0.02 ** 2 / 1e-4  # viscous limit 1e-4 s, far below dt
     assert sim._next_dt(dt, 1e-6) == pytest.approx(0.9 * dt)
+
+
+def test_wall_strain_none_leaves_the_walls_out_of_the_sps_terms():
+    """physics.turbulence.wall_strain: a uniform stream over a wall at rest has strain (and SPS
+    stress) in the rows next to the wall when the wall particles enter the sums ('no_slip', the
+    step passes n_centre); with 'none' the step passes n_fluid, the SPS terms see the fluid
+    only, and the uniform stream has none anywhere."""
+    from ispher.case import case_from_dict
+    from conftest import tank_case
+
+    n = 20
+    i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    x = np.c_[i.ravel() * D0, j.ravel() * D0].astype(float)
+    wall = x[:, 1] < 2.5 * D0  # the three bottom rows stand for a wall and its layers
+    x = np.r_[x[~wall], x[wall]]  # fluid first, as in the engine
+    nf = int((~wall).sum())
+    u = np.zeros_like(x)
+    u[:nf, 0] = 1.0
+    volume = np.full(len(x), D0 * D0)
+    offsets, indices = build_neighbour_list(x, len(x), 2.0 * H)
+    norm = kernel_norm(H)
+    with_walls, nu_walls = sps_acceleration(x, u, volume, nf, len(x), offsets, indices, H, norm, CS, 0.0, D0)
+    fluid_only, nu_fluid = sps_acceleration(x, u, volume, nf, nf, offsets, indices, H, norm, CS, 0.0, D0)
+    assert nu_walls > 1e-5 and np.abs(with_walls).max() > 0.1  # ~0.4 m/s2 in the row over the wall
+    assert nu_fluid < 1e-12 and np.abs(fluid_only).max() < 1e-9
+    case = case_from_dict(tank_case(physics={"turbulence": {"model": "sps", "wall_strain": "none"}}), source="<t>")
+    assert case.physics.turbulence.wall_strain == "none"

@@ -45,9 +45,11 @@ def main():
     ap.add_argument("--d0", type=float, default=0.01)
     ap.add_argument("--end", type=float, default=1.0)
     ap.add_argument("--cs", type=float, default=0.25, help="Smagorinsky constant (thesis 4.5: about 0.25)")
+    ap.add_argument("--wall-strain", default="no_slip", choices=("no_slip", "none"),
+                    help="physics.turbulence.wall_strain of the SPS member")
     add_run_options(ap, out_help="sweep directory (default out/hk_sps_d<D0>_t<END>)")
     args = ap.parse_args()
-    out, found = run_and_collect(args, CASE, [f"physics.turbulence=null,{{model: sps, cs: {args.cs:g}}}"],
+    out, found = run_and_collect(args, CASE, [f"physics.turbulence=null,{{model: sps, cs: {args.cs:g}, wall_strain: {args.wall_strain}}}"],
                                  default_out=ROOT / "out" / f"hk_sps_d{args.d0:g}_t{args.end:g}",
                                  sets=[f"particles.spacing={args.d0}", f"time.end={args.end}"])
     runs = []

@@ -236,6 +236,12 @@ class Turbulence(_Model):
         "Dalrymple & Rogers 2006); 0 leaves the isotropic part to the pressure.", ge=0.0, le=0.1)
     mixing_length_ratio: Real = _field(
         1.0, "Mixing length X over the particle spacing D0 (the thesis: X = D0).", gt=0.0, le=4.0)
+    wall_strain: Literal["no_slip", "none"] = _field(
+        "no_slip", "Whether the walls enter the SPS strain rate and stress: 'no_slip' (wall particles "
+        "at the wall's velocity, as the thesis) or 'none' (the SPS terms see the fluid only: no "
+        "turbulent wall shear; the laminar term keeps the no-slip condition). At D0 = 0.01 m in the "
+        "Hu & Kashiwagi dam break, 92 % of the SPS dissipation sits in the first fluid row over the "
+        "floor with 'no_slip' and slows the surge (README).")
 
 
 class Physics(_Model):
