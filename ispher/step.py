@@ -202,6 +202,14 @@ class ISPHStep:
     #: constant-rate shifting at the free surface: "surface_tangential" (surface particles along
     #: the surface, all others fully) or "off" (no shift within 2h of the surface)
     SHIFT_NEAR = "surface_tangential"
+    #: with alpha = 0 only (no density term to keep particles apart): the constant-rate shift
+    #: coefficient of a particle closer than ``SHIFT_CLUMP_DISTANCE`` D0 to a fluid neighbour
+    #: (0 = off). Without it the Hu & Kashiwagi dam break at D0 = 0.004 m and alpha = 0 blew up at
+    #: 0.80 s in a clump at 0.48-0.65 D0 spacing whose pressure swung to -2.4 MPa; with it, it completes
+    #: 1 s. Not applied for alpha > 0: wave runs at alpha = 0.05 have up to 5 % of their particles that
+    #: close, and their crest height is sensitive to the shift (docs/stability.md, "Time step").
+    SHIFT_CLUMP = 0.1
+    SHIFT_CLUMP_DISTANCE = 0.7
     #: velocity-scaled shifting ``D = A hs |u| dt`` (Skillen et al. 2013), A; 0 = off
     SHIFT_VELOCITY = 2.0
     #: velocity-scaled shifting near the surface: "surface_tangential" or "near_tangential"
@@ -268,6 +276,7 @@ class ISPHStep:
             raise ValueError("ISPHStep.FREE_SURFACE = 'ghost' needs GRADIENT = 'renormalised' "
                              "(the ghost moments enter the corrected gradient)")
         self.shift = float(self.SHIFT)
+        self.shift_clump = float(self.SHIFT_CLUMP) if self.alpha == 0.0 else 0.0
         self.spray_neighbours = self.SPRAY_SUPPORT * lattice_neighbours(2.0 * self.h / scene.spacing)
         self.hs = self.SHIFT_H * scene.spacing
         self.norm_s = kernel_norm(self.hs)
@@ -675,6 +684,11 @@ class ISPHStep:
         vtang = surface if self.SHIFT_VELOCITY_NEAR == "surface_tangential" else near
         if self.shift > 0.0:
             c = np.full(nf, self.shift)
+            if self.shift_clump > 0.0:
+                # particles closer than SHIFT_CLUMP_DISTANCE D0 to a fluid neighbour: a clump that
+                # nothing else separates at alpha = 0 (no density term)
+                close = ops.nearest_fluid_distance(x, nf, offsets, indices) < self.SHIFT_CLUMP_DISTANCE * self.scene.spacing
+                c[close] = self.shift_clump
             if self.SHIFT_NEAR == "off":
                 c[near] = 0.0
             dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], tang, nf, offsets, indices,

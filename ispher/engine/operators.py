@@ -249,6 +249,25 @@ def velocity_divergence_wet(x, u, rho, mass, skip, n_centre, offsets, indices, h
 
 
 @jit_parallel
+def nearest_fluid_distance(x, n_fluid, offsets, indices):
+    """Distance from each fluid particle to its nearest fluid neighbour in the list (inf if none)."""
+    out = np.full(n_fluid, np.inf)
+    for a in prange(n_fluid):
+        best = np.inf
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            if b >= n_fluid or b == a:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            d2 = dx * dx + dy * dy
+            if d2 < best:
+                best = d2
+        out[a] = np.sqrt(best)
+    return out
+
+
+@jit_parallel
 def fluid_boundary_sums(x, volume, n_fluid, n_centre, offsets, indices, h, norm):
     """Shepard sums ``sum_b V_b W_ab`` (self included) split into fluid and boundary neighbours."""
     s_f = np.zeros(n_centre)

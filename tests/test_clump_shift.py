@@ -1,0 +1,41 @@
+"""alpha = 0 has no density term: a clump (two particles 0.5 D0 apart) is separated only by the
+shift, and ISPHStep.SHIFT_CLUMP shifts such particles harder (alpha = 0 only). Without it the
+Hu & Kashiwagi dam break at D0 = 0.004 m and alpha = 0 blew up at 0.80 s in a clump at 0.48-0.65 D0
+spacing (README); with it that run completes 1 s."""
+import numpy as np
+import pytest
+
+D0 = 0.04
+
+
+def _closest_after(make_tank, alpha, clump, steps=20):
+    from ispher.simulation import Simulation
+    from ispher.step import ISPHStep
+
+    old = ISPHStep.SHIFT_CLUMP
+    ISPHStep.SHIFT_CLUMP = clump
+    try:
+        sim = Simulation(make_tank(d0=D0, alpha=alpha, end=1.0), out_dir=None, progress=False)
+        P, nf = sim.particles, sim.particles.n_fluid
+        x = P.x[:nf]
+        # an interior particle moved to 0.5 D0 from its right-hand neighbour
+        centre = np.argmin(np.hypot(x[:, 0] - 0.2 + D0 / 2, x[:, 1] - 0.2 + D0 / 2))
+        P.x[centre, 0] += 0.5 * D0
+        for _ in range(steps):
+            sim.stepper.advance(sim.dt)
+        d = np.hypot(*(P.x[:nf, None, :] - P.x[None, centre, :]).T)
+        d = d.ravel()
+        return np.sort(d)[1] / D0  # nearest neighbour of the moved particle
+    finally:
+        ISPHStep.SHIFT_CLUMP = old
+
+
+def test_the_clump_shift_separates_a_close_pair_at_alpha_zero(make_tank):
+    without = _closest_after(make_tank, 0.0, 0.0)
+    with_clump = _closest_after(make_tank, 0.0, 0.1)
+    assert with_clump > without + 0.05
+    assert with_clump > 0.6
+
+
+def test_the_clump_shift_is_off_for_alpha_above_zero(make_tank):
+    assert _closest_after(make_tank, 0.05, 0.1) == pytest.approx(_closest_after(make_tank, 0.05, 0.0), abs=1e-12)
