@@ -274,7 +274,7 @@ class Simulation:
                     while self.next_output <= self.t + 1e-12:
                         self.next_output += case.output.interval
                 self.stepper.maybe_resort()
-                self.dt = self._next_dt(dt, report.v_max if report.v_courant is None else report.v_courant)
+                self.dt = self._next_dt(dt, report.v_courant)
                 if self.dt < DT_COLLAPSE * self.dt_max:
                     raise SimulationFailed(
                         "dt_collapse", f"the time step collapsed to {self.dt:.3e} s, below {DT_COLLAPSE:g} "

@@ -104,12 +104,12 @@ class StepReport:
     E_den: float
     E_div: float
     v_max: float
+    #: the speed the Courant limit uses: ``v_max`` without the spray, whose own limit is
+    #: ``ISPHStep.SPRAY_COURANT``
+    v_courant: float
     new_crossings: int
     wall_contacts: int = 0
     new_removed: int = 0
-    #: the speed the Courant limit uses: ``v_max`` without the spray, whose own limit is
-    #: ``ISPHStep.SPRAY_COURANT`` (None: ``v_max``)
-    v_courant: float | None = None
 
 
 @dataclass
@@ -532,8 +532,8 @@ class ISPHStep:
             v_courant = max(float(np.sqrt(np.max(speed2[~spray]))),
                             float(np.sqrt(np.max(speed2[spray]))) * self.cfl / self.SPRAY_COURANT)
         return StepReport(res.iterations, res.residual, res.converged, int(active.sum()),
-                          int(surface[:nf].sum()), E_den, E_div, v_max, new_cross, n_contact, int(escaped.size),
-                          v_courant)
+                          int(surface[:nf].sum()), E_den, E_div, v_max, v_courant, new_cross, n_contact,
+                          int(escaped.size))
 
     # -- pieces of the step -----------------------------------------------
     #: parked particles sit this many smoothing lengths apart (no two are neighbours)
