@@ -4,8 +4,9 @@ Three studies against the experiment's first peak at A (1576.9 Pa at 0.348 s):
 
 1. resolution x Courant number: ``--vary particles.spacing=... --vary time.cfl=...`` at the
    case's PPE tolerance;
-2. a finer spacing (``--fine-spacing``, 0.004 m) at ``--fine-cfls`` (the most
-   expensive study; drop the small Courant numbers when time is short);
+2. finer spacings (``--fine-spacing``, 0.004 and 0.002 m), each its own study at its
+   ``--fine-cfls`` (the most expensive studies: D0 = 0.002 m leaves out C = 0.05, about
+   25 min alone on one core);
 3. PPE tolerance: ``--vary ppe.tol=...`` at one spacing and the case's Courant number.
 
 Each runs to ``--end`` (default 0.45 s: past the first impact) with no particle output,
@@ -104,8 +105,10 @@ def main(argv=None) -> None:
     ap.add_argument("--cfls", default="0.05,0.1,0.2,0.4")
     ap.add_argument("--tols", default="1e-4,1e-6,1e-8,1e-10")
     ap.add_argument("--tol-spacing", default="0.01")
-    ap.add_argument("--fine-spacing", default="0.004", help="a finer spacing, its own study ('' skips it)")
-    ap.add_argument("--fine-cfls", default="0.05,0.1,0.2,0.4")
+    ap.add_argument("--fine-spacing", default="0.004,0.002",
+                    help="finer spacings, comma-separated, each its own study ('' skips them)")
+    ap.add_argument("--fine-cfls", default="0.05,0.1,0.2,0.4;0.1,0.2,0.4",
+                    help="the Courant numbers of each finer spacing, ';' between spacings (the last repeats)")
     ap.add_argument("--end", default="0.45")
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--out", type=Path, default=ROOT / "out" / "study_dam_break")
@@ -122,12 +125,16 @@ def main(argv=None) -> None:
         section("Resolution and Courant number", args.out / "resolution_courant",
                 [f"particles.spacing={args.spacings}", f"time.cfl={args.cfls}"], base, keys, args,
                 "tradeoff_resolution_courant")]
-    if args.fine_spacing:
-        sections.append(section(f"Finer: D0 = {args.fine_spacing} m (a separate study: the product above would "
+    fine = [s.strip() for s in args.fine_spacing.split(",") if s.strip()]
+    fine_cfls = [c.strip() for c in args.fine_cfls.split(";")]
+    for i, spacing in enumerate(fine):
+        cfls = fine_cfls[min(i, len(fine_cfls) - 1)]
+        suffix = "" if i == 0 else f"_{i + 1}"
+        sections.append(section(f"Finer: D0 = {spacing} m (a separate study: the product above would "
                                 "repeat its members)",
-                                args.out / "fine", [f"time.cfl={args.fine_cfls}"],
-                                [*base, f"particles.spacing={args.fine_spacing}"], ["time.cfl"], args,
-                                "tradeoff_fine"))
+                                args.out / f"fine{suffix}", [f"time.cfl={cfls}"],
+                                [*base, f"particles.spacing={spacing}"], ["time.cfl"], args,
+                                f"tradeoff_fine{suffix}"))
     sections.append(section(f"PPE tolerance (D0 = {args.tol_spacing} m)", args.out / "tolerance",
                             [f"ppe.tol={args.tols}"], [*base, f"particles.spacing={args.tol_spacing}"], ["ppe.tol"],
                             args, "tradeoff_tolerance"))
