@@ -46,6 +46,13 @@ def force_peak(folder: Path) -> dict:
             "t": t, "f": f, "raw": (t_raw, f_raw), "mean": (t_mean, f_mean)}
 
 
+def comparable(res: dict, base: dict) -> bool:
+    """Whether two runs' peaks compare: both ran past the case alpha's peak (a run that stopped
+    before the bore arrived has no impact peak, only its start-up)."""
+    t_peak = base["mean"][0]
+    return res["t_end"] >= t_peak + MEAN_WINDOW and base["t_end"] >= t_peak + MEAN_WINDOW and base["status"] == "ok"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_run_options(ap, out_help="run folder (default out/bore_small or out/bore_large)")
@@ -72,8 +79,13 @@ def main():
                 f"{fm:.0f} N/m at {tm:.2f} s as a {MEAN_WINDOW * 1e3:.0f} ms mean "
                 f"({tm - T_PEAK[which]:+.2f} s against the thesis)")
         if a is not None:
-            line += (f"; peak / case alpha's: raw {fr / base['raw'][1] - 1:+.0%}, mean {fm / base['mean'][1] - 1:+.0%}"
-                     f" (thesis, against the experiment: {THESIS_PURE.get(a, 'not reported')})")
+            if comparable(res, base):
+                line += (f"; peak / case alpha's: raw {fr / base['raw'][1] - 1:+.0%}, "
+                         f"mean {fm / base['mean'][1] - 1:+.0%}")
+            else:
+                line += (f"; no ratio: this run ends at {res['t_end']:.2f} s and the case alpha's at "
+                         f"{base['t_end']:.2f} s, and both must pass the case alpha's peak at {base['mean'][0]:.2f} s")
+            line += f" (thesis, against the experiment: {THESIS_PURE.get(a, 'not reported')})"
         if res["status"] != "ok":
             line += f"\n             stopped: {res['reason']}"
         print(line)
