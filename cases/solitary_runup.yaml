@@ -16,6 +16,11 @@ ppe:
   alpha: 0.55
 time:
   end: 25.0
+# Splash thrown out of the domain (above guards.domain_top or past the walls) leaves the flow
+# instead of stopping the run (guards.escaped: remove; counted in summary.json as particles_removed):
+# before the spray rule, the full run stopped at 19.13 s on a particle thrown to y = 22 m during the run-up.
+guards:
+  escaped: remove
 output:
   interval: 0.5
 probes:

@@ -29,6 +29,11 @@ ppe:
   alpha: 0.55
 time:
   end: 25.0
+# Splash thrown out of the domain (above guards.domain_top or past the walls) leaves the flow
+# instead of stopping the run (guards.escaped: remove; counted in summary.json as particles_removed):
+# before the spray rule the h = -R/4 run was made with guards.domain_top = 60, and its splash reached 23 m/s.
+guards:
+  escaped: remove
 output:
   interval: 0.5
 probes:
