@@ -89,8 +89,7 @@ class StateGuard:
             raise SimulationFailed(
                 "wall_crossing",
                 f"{len(crossing)} fluid particles crossed a wall (first: id {int(ids[k])} at {_point(x[k])}, "
-                f"dt = {dt:.3e} s). Try a smaller time.cfl, a reduced wall spacing "
-                "(boundaries.wall_spacing_ratio < 1, thesis 3.6.1.2) or more boundaries.dummy_layers; "
+                f"dt = {dt:.3e} s). Try a smaller time.cfl or more boundaries.dummy_layers; "
                 "guards.wall_crossing: warn counts crossings and goes on.")
 
     def check_state(self, *, x, u, p, ids, dt: float, removed=None) -> np.ndarray:

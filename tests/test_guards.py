@@ -59,7 +59,7 @@ CASES = {
     "dt_collapse": (tank(), [], "dt_collapse", "time step collapsed"),
 }
 TRY = {"non_finite": "Try a smaller time.cfl", "speed_limit": "Try a smaller time.cfl",
-       "left_domain": "try a smaller time.cfl", "wall_crossing": "boundaries.wall_spacing_ratio < 1",
+       "left_domain": "try a smaller time.cfl", "wall_crossing": "more boundaries.dummy_layers",
        "ppe_not_converged": "a larger ppe.max_iter", "dt_collapse": "set guards.max_speed"}
 
 

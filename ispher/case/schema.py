@@ -211,7 +211,9 @@ class Boundaries(_Model):
 
     wall_spacing_ratio: Real = _field(
         1.0, "Spacing of wall and dummy particles over D0; below 1 is the reduced wall "
-        "spacing of thesis 3.6.1.2 that stops penetration.", ge=0.25, le=1.0)
+        "spacing of thesis 3.6.1.2 that stops penetration. Known error: below 1 the fluid next to "
+        "the walls starts up to 2 % over rho0 (docs/method.md, 'Walls'), which gives a violent start.",
+        ge=0.25, le=1.0)
     dummy_layers: LayerCount | Literal["auto"] = _field(
         "auto", "Layers of dummy particles behind the wall particle layer; 'auto' uses "
         "enough layers to cover the kernel support 2h.", allowed="1..10 or 'auto'")
