@@ -144,21 +144,29 @@ def symmetric_pressure_gradient(x, p, mass, rho0, n_fluid, offsets, indices, h, 
 
 
 @jit
-def _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of):
-    """The wall particle of the boundary particle nearest to fluid particle ``a`` (-1: none in range)."""
+def _nearest_in_range(x, a, offsets, indices, lo, hi):
+    """``(b, |r_ab|^2)`` of the neighbour of ``a`` nearest to it with ``lo <= b < hi``, ``a`` itself
+    left out (``(-1, inf)`` when none is in the list); ties go to the first in list order."""
     best = np.inf
-    wbest = -1
+    bbest = -1
     for k in range(offsets[a], offsets[a + 1]):
         b = indices[k]
-        if b < n_fluid:
+        if b < lo or b >= hi or b == a:
             continue
         dx = x[a, 0] - x[b, 0]
         dy = x[a, 1] - x[b, 1]
         d2 = dx * dx + dy * dy
         if d2 < best:
             best = d2
-            wbest = wall_of[b - n_fluid]
-    return wbest
+            bbest = b
+    return bbest, best
+
+
+@jit
+def _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of):
+    """The wall particle of the boundary particle nearest to fluid particle ``a`` (-1: none in range)."""
+    b, _ = _nearest_in_range(x, a, offsets, indices, n_fluid, x.shape[0])
+    return wall_of[b - n_fluid] if b >= 0 else -1
 
 
 @jit_parallel
@@ -253,17 +261,8 @@ def nearest_fluid_distance(x, n_fluid, offsets, indices):
     """Distance from each fluid particle to its nearest fluid neighbour in the list (inf if none)."""
     out = np.full(n_fluid, np.inf)
     for a in prange(n_fluid):
-        best = np.inf
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if b >= n_fluid or b == a:
-                continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            d2 = dx * dx + dy * dy
-            if d2 < best:
-                best = d2
-        out[a] = np.sqrt(best)
+        _, d2 = _nearest_in_range(x, a, offsets, indices, 0, n_fluid)
+        out[a] = np.sqrt(d2)
     return out
 
 
