@@ -47,8 +47,8 @@ def force_peak(folder: Path) -> dict:
 
 
 def comparable(res: dict, base: dict) -> bool:
-    """Whether two runs' peaks compare: both ran past the case alpha's peak (a run that stopped
-    before the bore arrived has no impact peak, only its start-up)."""
+    """Whether two runs' peaks compare: the case alpha's run completed and both ran past its peak
+    (a run that stopped before the bore arrived has no impact peak, only its start-up)."""
     t_peak = base["mean"][0]
     return res["t_end"] >= t_peak + MEAN_WINDOW and base["t_end"] >= t_peak + MEAN_WINDOW and base["status"] == "ok"
 
