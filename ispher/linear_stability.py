@@ -1,0 +1,182 @@
+"""Linear stability of the time step about a state: is a tank at rest an unstable equilibrium?
+
+A still tank that starts to move after seconds (docs/stability.md, "Hydrostatic tank") is
+a linear instability of the discrete step: some small perturbation of the particles'
+positions or velocities is amplified by every step. Waiting for it in a 20 s run costs
+minutes per variant; the step's Jacobian shows it in seconds.
+
+:func:`step_jacobian` differentiates one step ``(x, u) -> (x', u')`` of the fluid particles
+(:meth:`ispher.step.ISPHStep.advance` at a fixed Δt) by central finite differences, one
+column per coordinate; the step is restored to the same state before every evaluation (same
+neighbour list, same warm start), and the PPE is solved to round-off so that the differences
+are the step's and not the solver's. :func:`stability_modes` takes the eigenvalues ``λ`` of
+that matrix: a mode grows at ``ln|λ| / Δt`` per second (positive: unstable) and oscillates at
+``arg λ / (2 π Δt)`` Hz. For each leading mode it reports where it sits: the share of its
+norm carried by particles within 2h of a free-surface particle, its centroid, and how much of
+it is displacement rather than velocity.
+
+Cost: 4 ``n_fluid`` steps and a dense eigen-decomposition of a ``4 n_fluid`` square matrix
+(400 fluid particles: 1600 x 1600, about 10 s on one core). For small cases only.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Mode", "StabilityReport", "step_jacobian", "stability_modes", "linear_stability"]
+
+
+@dataclass(frozen=True)
+class Mode:
+    rate: float  #: growth rate ln|λ|/Δt (1/s); positive grows
+    frequency: float  #: |arg λ| / (2 π Δt) (Hz); 0 for a real eigenvalue
+    surface_share: float  #: share of the mode's norm on particles within 2h of a free-surface particle
+    centroid: tuple  #: norm-weighted mean position of the mode (m)
+    displacement_share: float  #: share of the norm in positions (x in D0) rather than velocities (u in D0/Δt)
+
+
+@dataclass(frozen=True)
+class StabilityReport:
+    dt: float
+    n_fluid: int
+    rates: np.ndarray  #: every growth rate, largest first (1/s)
+    frequencies: np.ndarray  #: matching frequencies (Hz)
+    modes: list  #: the leading modes, largest rate first
+
+    @property
+    def max_rate(self) -> float:
+        return float(self.rates[0])
+
+    @property
+    def n_growing(self) -> int:
+        """Modes growing faster than 0.01 /s (an e-folding time under 100 s)."""
+        return int((self.rates > 0.01).sum())
+
+
+class _StepMap:
+    """The step of a simulation as a function of the fluid state, always taken from the same state."""
+
+    def __init__(self, simulation, dt):
+        self.sim = simulation
+        self.st = simulation.stepper
+        self.P = self.st.P
+        self.dt = dt
+        self.nf = self.P.n_fluid
+        self.base = self._snapshot()
+        self.st.advance(dt)  # builds the neighbour list (and the PPE hierarchy) at the base state
+        self.free_surface = self.P.free_surface.copy()  # the step's flags at the base state
+        self._restore()
+
+    def _snapshot(self):
+        P, st = self.P, self.st
+        return {"x": P.x.copy(), "u": P.u.copy(), "p": P.p.copy(), "rho": P.rho.copy(),
+                "fs": P.free_surface.copy(), "kind": P.kind.copy(), "crossed": st.crossed.copy(),
+                "contacts": st.wall_contacts}
+
+    def _restore(self):
+        P, st, b = self.P, self.st, self.base
+        P.x[:] = b["x"]
+        P.u[:] = b["u"]
+        P.p[:] = b["p"]
+        P.rho[:] = b["rho"]
+        P.free_surface[:] = b["fs"]
+        P.kind[:] = b["kind"]
+        st.crossed[:] = b["crossed"]
+        st.wall_contacts = b["contacts"]
+
+    @property
+    def state(self):
+        nf = self.nf
+        return np.concatenate([self.base["x"][:nf].ravel(), self.base["u"][:nf].ravel()])
+
+    def __call__(self, z):
+        nf, P = self.nf, self.P
+        self._restore()
+        P.x[:nf] = z[:2 * nf].reshape(nf, 2)
+        P.u[:nf] = z[2 * nf:].reshape(nf, 2)
+        self.st.advance(self.dt)
+        out = np.concatenate([P.x[:nf].ravel(), P.u[:nf].ravel()])
+        self._restore()
+        return out
+
+
+def step_jacobian(simulation, *, dt=None, eps=1e-6):
+    """The Jacobian of one step of ``simulation`` about its current state, dimensionless.
+
+    Positions are scaled by D0 and velocities by D0/Δt; column ``j`` is the central difference
+    of the step for a perturbation of ``eps`` in those units. Returns ``(J, dt, free_surface)``,
+    the last the step's free-surface flags of the centres at the base state. The
+    simulation's state is the same afterwards (its neighbour list and reused PPE hierarchy
+    may have been rebuilt).
+    """
+    dt = float(simulation.dt_max if dt is None else dt)
+    step = _StepMap(simulation, dt)
+    nf = step.nf
+    d0 = simulation.case.particles.spacing
+    scale = np.concatenate([np.full(2 * nf, d0), np.full(2 * nf, d0 / dt)])
+    z0 = step.state
+    n = z0.size
+    J = np.empty((n, n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = eps * scale[j]
+        J[:, j] = (step(z0 + e) - step(z0 - e)) / (2.0 * eps) / scale
+    return J, dt, step.free_surface
+
+
+def stability_modes(J, dt, *, x, near_surface, top=5):
+    """Growth rates and frequencies of every eigenvalue of ``J``, and the ``top`` leading modes.
+
+    ``x`` are the fluid positions, ``near_surface`` flags the fluid particles within 2h of a
+    free-surface particle (for each mode's ``surface_share``)."""
+    lam, vec = np.linalg.eig(J)
+    with np.errstate(divide="ignore"):
+        rates = np.log(np.abs(lam)) / dt
+    freqs = np.abs(np.angle(lam)) / (2.0 * math.pi * dt)
+    order = np.argsort(-rates)
+    nf = x.shape[0]
+    modes, seen = [], 0
+    for k in order:
+        if seen == top:
+            break
+        if lam[k].imag < 0.0:  # one of each complex pair
+            continue
+        v = vec[:, k]
+        dx = np.abs(v[:2 * nf].reshape(nf, 2)) ** 2
+        du = np.abs(v[2 * nf:].reshape(nf, 2)) ** 2
+        w = dx.sum(1) + du.sum(1)
+        total = w.sum()
+        modes.append(Mode(rate=float(rates[k]), frequency=float(freqs[k]),
+                          surface_share=float(w[near_surface].sum() / total),
+                          centroid=tuple(float(c) for c in (w[:, None] * x).sum(0) / total),
+                          displacement_share=float(dx.sum() / total)))
+        seen += 1
+    return rates[order], freqs[order], modes
+
+
+def linear_stability(case, *, settle=0.0, eps=1e-6, top=5, dt=None) -> StabilityReport:
+    """Build ``case``, take ``settle`` seconds of steps of Δt (default: the case's largest, the step a
+    run at rest settles to), and return the stability of the step about that state.
+
+    The PPE is solved to a relative residual of 1e-13 whatever ``ppe.tol`` says (finite
+    differences of an iterative solve at a loose tolerance measure the solver)."""
+    from .simulation import Simulation
+
+    ppe = case.ppe.model_copy(update={"tol": 1e-13, "max_iter": max(case.ppe.max_iter, 3000)})
+    tight = case.model_copy(update={"ppe": ppe})
+    sim = Simulation(tight, out_dir=None, progress=False)
+    dt = float(sim.dt_max if dt is None else dt)
+    for _ in range(round(settle / dt)):
+        sim.stepper.advance(dt)
+    J, dt, surface = step_jacobian(sim, dt=dt, eps=eps)
+    st, P = sim.stepper, sim.particles
+    nf = P.n_fluid
+    xf = P.x[:nf].copy()
+    flagged = xf[surface[:nf]]
+    # fluid particles within 2h of a surface particle (a small case: a brute-force distance check)
+    gap2 = ((xf[:, None, :] - flagged[None, :, :]) ** 2).sum(-1) if flagged.size else np.full((nf, 1), np.inf)
+    near = (gap2 < (2.0 * st.h) ** 2).any(axis=1)
+    rates, freqs, modes = stability_modes(J, dt, x=xf, near_surface=near, top=top)
+    return StabilityReport(dt=dt, n_fluid=nf, rates=rates, frequencies=freqs, modes=modes)
