@@ -151,3 +151,27 @@ def test_a_bad_key_is_named_before_anything_runs(tank_file, tmp_path):
     with pytest.raises(SweepError, match=r"--key ppe.alpha --range 0:2: ppe.alpha = 2.0: must be <= 1"):
         calibrate(tank_file, key="ppe.alpha", target="bottom:max=1", lo=0, hi=2, out_dir=tmp_path / "c")
     assert not (tmp_path / "c").exists()
+
+
+def test_a_probe_that_never_moved_gives_no_metric_and_says_why(tmp_path):
+    from ispher.sweep.calibrate import missing_metric_reason
+
+    target = parse_target("A:max=1576.9", ["A"])
+    dry = {"status": "ok", "t_end": 0.45, "probes": {"A": {"max": 0.0, "min": 0.0, "t_at_max": 0.0}}}
+    assert target_error(target, dry, tmp_path) is None
+    assert "probe A stayed at 0" in missing_metric_reason(target, dry) and "time.end = 0.45" in missing_metric_reason(
+        target, dry)
+    wet = {"status": "ok", "probes": {"A": {"max": 12.0, "min": 0.0}}}
+    assert target_error(target, wet, tmp_path) == (12.0, 12.0 - 1576.9)
+
+
+def test_calibrating_on_a_probe_the_water_never_reaches_fails_naming_time_end(tmp_path):
+    data = tank_case(d0=0.05, end=0.05)
+    data["probes"].append({"name": "dry", "position": [0.0, 0.55]})  # on the left wall, above the water
+    path = tmp_path / "tank.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with LocalPool(2) as pool, pytest.raises(CalibrationFailed, match="lengthen time.end"):
+        calibrate(path, key="fluid.density", target="dry:max=100", lo=1000, hi=1001, out_dir=tmp_path / "c",
+                  max_runs=2, backend=pool)
+    rows = (tmp_path / "c" / "calibrate.csv").read_text().splitlines()
+    assert all(",no_metric,probe dry stayed at 0" in row for row in rows[1:]) and len(rows) == 3

@@ -101,20 +101,34 @@ def parse_range(text: str) -> tuple[float, float]:
 def target_error(target: Target, summary: dict, member_dir: Path) -> tuple[float, float] | None:
     """(metric, error) of a finished run, None when it failed or the metric is missing.
 
-    Peak: metric = the probe's max in summary.json, error = metric - target. Series: the
-    run's probe series (probes.csv) is interpolated at the target's times inside the
-    simulated span; metric = error = the RMS difference over those times.
+    Peak: metric = the probe's max in summary.json, error = metric - target; a probe that
+    never moved (max = min: e.g. a wall pressure probe the flow did not reach before
+    ``time.end``) has no peak, and gives no metric (:func:`missing_metric_reason` says why).
+    Series: the run's probe series (probes.csv) is interpolated at the target's times inside
+    the simulated span; metric = error = the RMS difference over those times.
     """
     if summary.get("status") != "ok":
         return None
     if target.stat == "max":
-        peak = ((summary.get("probes") or {}).get(target.probe) or {}).get("max")
-        return None if peak is None else (float(peak), float(peak) - target.value)
+        stats = (summary.get("probes") or {}).get(target.probe) or {}
+        peak = stats.get("max")
+        if peak is None or peak == stats.get("min"):
+            return None
+        return float(peak), float(peak) - target.value
     from ..io import read_probes_csv
 
     sim = read_probes_csv(member_dir / "probes.csv")
     got = series_rms(sim["t"], sim[target.probe], target.times, target.values)
     return None if got is None else (got[0], got[0])
+
+
+def missing_metric_reason(target: Target, summary: dict) -> str:
+    """Why a run that finished gave no metric for ``target``."""
+    stats = (summary.get("probes") or {}).get(target.probe) or {}
+    if target.stat == "max" and stats.get("max") is not None and stats.get("max") == stats.get("min"):
+        return (f"probe {target.probe} stayed at {stats['max']:g} for the whole run: the event it measures "
+                f"did not reach it before time.end = {summary.get('t_end', float('nan')):g} s")
+    return f"no {target.describe()} in the run's output"
 
 
 @dataclass
@@ -200,8 +214,9 @@ def bracketing_search(evaluate: Callable[[list[float]], list[float | None]], lo:
     e_lo, e_hi = run([lo, hi])
     failed = [format_value(x) for x, e in ((lo, e_lo), (hi, e_hi)) if e is None]
     if failed:
-        raise CalibrationFailed(f"the run at the end(s) {', '.join(failed)} of the range failed (see its "
-                                "summary.json); narrow --range")
+        raise CalibrationFailed(f"the run at the end(s) {', '.join(failed)} of the range failed or gave no "
+                                "metric (calibrate.csv has the reason, the member's summary.json the details); "
+                                "narrow --range, or lengthen time.end if the probe was not reached")
     if min(abs(e_lo), abs(e_hi)) <= tol:
         return "ends", True, f"|error| <= tol = {tol:g} at an end of the range"
     method = "brent_root" if signed and e_lo * e_hi < 0 else "brent_bounded_min"
@@ -275,8 +290,9 @@ def calibrate(case_file: str | Path, *, key: str, target: str, lo: float, hi: fl
             o = outcomes[m.name]
             got = target_error(tgt, o.summary, out_dir / m.name)
             status = o.status if got is not None or o.status != "ok" else "no_metric"
+            reason = missing_metric_reason(tgt, o.summary) if status == "no_metric" else o.reason
             ev = Evaluation(len(evaluations), x, got[0] if got else None, got[1] if got else None, status,
-                            o.reason, m.name)
+                            reason, m.name)
             evaluations.append(ev)
             if on_evaluation is not None:
                 on_evaluation(ev)
