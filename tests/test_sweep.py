@@ -280,3 +280,34 @@ def test_keep_failed_skips_only_runs_a_guard_stopped(tmp_path, summary, kept):
     (folder / "summary.json").write_text(json.dumps(summary))
     assert (completed_summary(member, folder, keep_failed=True) is not None) == kept
     assert (completed_summary(member, folder) is not None) == (summary["status"] == "ok")
+
+
+def test_a_sweep_killed_midway_reruns_only_the_missing_members(tmp_path):
+    """kill -9 of the whole sweep (driver and worker) after its first member finished; the same command
+    again skips what was complete (untouched) and runs the rest."""
+    import signal
+    import time
+
+    case = write_case(tmp_path / "tank.yaml", end=0.3)  # about 2 s a member on one worker
+    out = tmp_path / "out"
+    cmd = [sys.executable, "-m", "ispher", "sweep", str(case), "--vary", "ppe.alpha=0,0.25,0.5,0.75,1",
+           "--jobs", "1", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 240
+        done = []
+        while not done and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.2)
+            done = [p.parent.name for p in out.glob("*/summary.json")]
+        assert done and proc.poll() is None, "the sweep ended before it could be killed midway"
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    complete = sorted(p.parent.name for p in out.glob("*/summary.json"))
+    assert 1 <= len(complete) < 5
+    mtimes = {m: (out / m / "summary.json").stat().st_mtime_ns for m in complete}
+    again = run_sweep(case, [parse_vary("ppe.alpha=0,0.25,0.5,0.75,1")], out_dir=out, jobs=1, progress=False)
+    assert sorted(n for n, o in again.outcomes.items() if o.skipped) == complete
+    assert all((out / m / "summary.json").stat().st_mtime_ns == mtimes[m] for m in complete)
+    rows = read_sweep_csv(out / "sweep.csv")
+    assert len(rows) == 5 and all(r["status"] == "ok" for r in rows)
