@@ -15,7 +15,8 @@ waves:
 ppe:
   alpha: 0.55
 time:
-  end: 25.0
+  # the run-up peaks at 36 s (R = 2.79 m, session 7) and is still rising at 25 s (2.09 m)
+  end: 37.0
 # Splash thrown out of the domain (above guards.domain_top or past the walls) leaves the flow
 # instead of stopping the run (guards.escaped: remove; counted in summary.json as particles_removed):
 # before the spray rule, the full run stopped at 19.13 s on a particle thrown to y = 22 m during the run-up.
