@@ -25,6 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .engine.neighbours import build_neighbour_list
+from .engine.operators import near_flagged
+
 __all__ = ["Mode", "StabilityReport", "step_jacobian", "stability_modes", "linear_stability"]
 
 
@@ -59,11 +62,13 @@ class _StepMap:
     """The step of a simulation as a function of the fluid state, always taken from the same state."""
 
     def __init__(self, simulation, dt):
-        self.sim = simulation
         self.st = simulation.stepper
         self.P = self.st.P
         self.dt = dt
         self.nf = self.P.n_fluid
+        d0 = simulation.case.particles.spacing
+        #: the state's units: positions in D0, velocities in D0/dt
+        self.scale = np.concatenate([np.full(2 * self.nf, d0), np.full(2 * self.nf, d0 / dt)])
         self.base = self._snapshot()
         self.st.advance(dt)  # builds the neighbour list (and the PPE hierarchy) at the base state
         self.free_surface = self.P.free_surface.copy()  # the step's flags at the base state
@@ -113,9 +118,7 @@ def step_jacobian(simulation, *, dt=None, eps=1e-6):
     """
     dt = float(simulation.dt_max if dt is None else dt)
     step = _StepMap(simulation, dt)
-    nf = step.nf
-    d0 = simulation.case.particles.spacing
-    scale = np.concatenate([np.full(2 * nf, d0), np.full(2 * nf, d0 / dt)])
+    scale = step.scale
     z0 = step.state
     n = z0.size
     J = np.empty((n, n))
@@ -172,11 +175,10 @@ def linear_stability(case, *, settle=0.0, eps=1e-6, top=5, dt=None) -> Stability
         sim.stepper.advance(dt)
     J, dt, surface = step_jacobian(sim, dt=dt, eps=eps)
     st, P = sim.stepper, sim.particles
-    nf = P.n_fluid
-    xf = P.x[:nf].copy()
-    flagged = xf[surface[:nf]]
-    # fluid particles within 2h of a surface particle (a small case: a brute-force distance check)
-    gap2 = ((xf[:, None, :] - flagged[None, :, :]) ** 2).sum(-1) if flagged.size else np.full((nf, 1), np.inf)
-    near = (gap2 < (2.0 * st.h) ** 2).any(axis=1)
-    rates, freqs, modes = stability_modes(J, dt, x=xf, near_surface=near, top=top)
+    nf, nc = P.n_fluid, P.n_centre
+    offsets, indices = build_neighbour_list(P.x, nc, 2.0 * st.h)
+    flags = np.zeros(nc, np.bool_)
+    flags[:nf] = surface[:nf]
+    near = near_flagged(P.x, flags, nf, nc, offsets, indices, 2.0 * st.h)[:nf]
+    rates, freqs, modes = stability_modes(J, dt, x=P.x[:nf].copy(), near_surface=near, top=top)
     return StabilityReport(dt=dt, n_fluid=nf, rates=rates, frequencies=freqs, modes=modes)

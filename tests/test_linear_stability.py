@@ -33,9 +33,7 @@ def test_jacobian_matches_the_step_for_a_small_perturbation():
     sim = Simulation(tank(), progress=False)
     J, dt, _ = step_jacobian(sim)
     step = _StepMap(sim, dt)
-    z0 = step.state
-    nf = sim.particles.n_fluid
-    scale = np.concatenate([np.full(2 * nf, D0), np.full(2 * nf, D0 / dt)])
+    z0, scale = step.state, step.scale
     dz = 1e-5 * np.random.default_rng(3).standard_normal(z0.size)  # in D0 and D0/dt
     response = (step(z0 + dz * scale) - step(z0 - dz * scale)) / (2.0 * scale)
     assert np.linalg.norm(response - J @ dz) < 1e-3 * np.linalg.norm(J @ dz)

@@ -31,15 +31,17 @@ from ispher.step import ISPHStep  # noqa: E402
 
 
 def set_step_attribute(assignment: str) -> str:
-    name, _, text = assignment.partition("=")
-    if not name or not _ or not hasattr(ISPHStep, name) or not name.isupper():
+    name, equals, text = assignment.partition("=")
+    if not equals or not name.isupper() or not hasattr(ISPHStep, name):
         options = sorted(k for k in vars(ISPHStep) if k.isupper())
         raise SystemExit(f"step_stability: --attr {assignment!r}: expected NAME=VALUE with NAME one of {options}")
     old = getattr(ISPHStep, name)
     if isinstance(old, bool):
         value = text.lower() in ("1", "true", "yes", "on")
-    elif isinstance(old, (int, float)):
-        value = type(old)(float(text)) if isinstance(old, float) else int(text)
+    elif isinstance(old, float):
+        value = float(text)
+    elif isinstance(old, int):
+        value = int(text)
     else:
         value = text
     setattr(ISPHStep, name, value)

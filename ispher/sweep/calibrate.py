@@ -110,9 +110,8 @@ def target_error(target: Target, summary: dict, member_dir: Path) -> tuple[float
     if summary.get("status") != "ok":
         return None
     if target.stat == "max":
-        stats = (summary.get("probes") or {}).get(target.probe) or {}
-        peak = stats.get("max")
-        if peak is None or peak == stats.get("min"):
+        peak = _probe_stats(target, summary).get("max")
+        if peak is None or _never_moved(target, summary):
             return None
         return float(peak), float(peak) - target.value
     from ..io import read_probes_csv
@@ -122,10 +121,20 @@ def target_error(target: Target, summary: dict, member_dir: Path) -> tuple[float
     return None if got is None else (got[0], got[0])
 
 
+def _probe_stats(target: Target, summary: dict) -> dict:
+    return (summary.get("probes") or {}).get(target.probe) or {}
+
+
+def _never_moved(target: Target, summary: dict) -> bool:
+    """The target's probe kept one value for the whole run (max = min): it has no peak."""
+    stats = _probe_stats(target, summary)
+    return stats.get("max") is not None and stats.get("max") == stats.get("min")
+
+
 def missing_metric_reason(target: Target, summary: dict) -> str:
     """Why a run that finished gave no metric for ``target``."""
-    stats = (summary.get("probes") or {}).get(target.probe) or {}
-    if target.stat == "max" and stats.get("max") is not None and stats.get("max") == stats.get("min"):
+    if target.stat == "max" and _never_moved(target, summary):
+        stats = _probe_stats(target, summary)
         return (f"probe {target.probe} stayed at {stats['max']:g} for the whole run: the event it measures "
                 f"did not reach it before time.end = {summary.get('t_end', float('nan')):g} s")
     return f"no {target.describe()} in the run's output"
