@@ -15,6 +15,10 @@ that matrix: a mode grows at ``ln|λ| / Δt`` per second (positive: unstable) an
 norm carried by particles within 2h of a free-surface particle, its centroid, and how much of
 it is displacement rather than velocity.
 
+:func:`mode_near` finds, without the full decomposition, the eigenvalue nearest a given
+frequency (a sloshing mode's): its rate is the step's own damping of that wave
+(``tools/porous_sloshing.py``, ``tests/test_porous.py``).
+
 Cost: 4 ``n_fluid`` steps and a dense eigen-decomposition of a ``4 n_fluid`` square matrix
 (400 fluid particles: 1600 x 1600, about 10 s on one core). For small cases only.
 """
@@ -28,7 +32,8 @@ import numpy as np
 from .engine.neighbours import build_neighbour_list
 from .engine.operators import near_flagged
 
-__all__ = ["Mode", "StabilityReport", "step_jacobian", "stability_modes", "linear_stability"]
+__all__ = ["Mode", "StabilityReport", "step_jacobian", "stability_modes", "linear_stability", "mode_near",
+           "tight_simulation"]
 
 
 @dataclass(frozen=True)
@@ -159,17 +164,42 @@ def stability_modes(J, dt, *, x, near_surface, top=5):
     return rates[order], freqs[order], modes
 
 
+def mode_near(J, dt, frequency, *, tol=0.08, slowest=-1.0):
+    """``(frequency, rate)`` of the eigenvalue of ``J`` nearest ``frequency`` (Hz): shift-invert
+    Arnoldi about ``exp(2 pi i f dt)``, of the six eigenvalues found the one nearest in frequency
+    among those within ``tol`` of it and decaying slower than ``slowest`` (1/s); NaNs if none."""
+    from scipy.linalg import lu_factor, lu_solve
+    from scipy.sparse.linalg import LinearOperator, eigs
+
+    target = np.exp(complex(0.0, 2.0 * math.pi * frequency * dt))
+    lu = lu_factor(J - target * np.eye(J.shape[0]))
+    op = LinearOperator(J.shape, matvec=lambda v: lu_solve(lu, v), dtype=complex)
+    lam = target + 1.0 / eigs(op, k=6, which="LM", return_eigenvectors=False)
+    freq = np.abs(np.angle(lam)) / (2.0 * math.pi * dt)
+    rate = np.log(np.abs(lam)) / dt
+    ok = (np.abs(freq - frequency) < tol * frequency) & (rate > slowest)
+    if not ok.any():
+        return float("nan"), float("nan")
+    j = np.flatnonzero(ok)[np.argmin(np.abs(freq[ok] - frequency))]
+    return float(freq[j]), float(rate[j])
+
+
+def tight_simulation(case):
+    """A :class:`~ispher.simulation.Simulation` of ``case`` with the PPE solved to 1e-13 (finite
+    differences of an iterative solve at a loose tolerance measure the solver), no output."""
+    from .simulation import Simulation
+
+    ppe = case.ppe.model_copy(update={"tol": 1e-13, "max_iter": max(case.ppe.max_iter, 3000)})
+    return Simulation(case.model_copy(update={"ppe": ppe}), out_dir=None, progress=False)
+
+
 def linear_stability(case, *, settle=0.0, eps=1e-6, top=5, dt=None) -> StabilityReport:
     """Build ``case``, take ``settle`` seconds of steps of Δt (default: the case's largest, the step a
     run at rest settles to), and return the stability of the step about that state.
 
-    The PPE is solved to a relative residual of 1e-13 whatever ``ppe.tol`` says (finite
-    differences of an iterative solve at a loose tolerance measure the solver)."""
-    from .simulation import Simulation
-
-    ppe = case.ppe.model_copy(update={"tol": 1e-13, "max_iter": max(case.ppe.max_iter, 3000)})
-    tight = case.model_copy(update={"ppe": ppe})
-    sim = Simulation(tight, out_dir=None, progress=False)
+    The PPE is solved to a relative residual of 1e-13 whatever ``ppe.tol`` says
+    (:func:`tight_simulation`)."""
+    sim = tight_simulation(case)
     dt = float(sim.dt_max if dt is None else dt)
     for _ in range(round(settle / dt)):
         sim.stepper.advance(dt)

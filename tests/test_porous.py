@@ -284,3 +284,64 @@ def test_time_step_scale_is_the_clear_water_depth_over_a_porous_bed():
     assert clear_water_height(pts, [bed], d0) == pytest.approx(0.5, abs=1e-9)
     assert clear_water_height(pts, [], d0) == pytest.approx(0.8, abs=1e-9)
     assert math.isclose(clear_water_height(pts[pts[:, 1] < 0.3], [bed], d0), 0.0)
+
+
+def test_sloshing_over_a_darcy_bed_damps_as_linear_theory():
+    """A standing wave over a porous bed loses amplitude at the rate of the linear dispersion
+    relation of ispher.porous.wave_damping (eq. 1': potential flow over the bed momentum of thesis
+    eq. 6.4; to first order K_h k tanh(k hp) / (2 cosh^2 kh), Reid & Kajiura 1957). The step's
+    linearised damping of sloshing modes 1-3 (ispher.linear_stability.mode_near), over the bed
+    minus over a solid floor (the numerics' own damping), must match it within 15 %. Measured
+    0.89 / 0.96 / 1.01 at 8 particles over the depth, 0.86-0.97 at 10 and 15 (tools/porous_sloshing.py
+    --linear); without the drag the difference would be 0."""
+    import math
+    import sys
+
+    from conftest import ROOT
+    from ispher.porous.properties import mcdougal_permeability
+    from ispher.porous.wave_damping import darcy_wave_mode
+
+    sys.path.insert(0, str(ROOT / "tools"))
+    from porous_sloshing import case_dict, modal_rates
+
+    common = dict(spacing=0.025, length=1.0, depth=0.2, bed=0.2, end=1.0, cf_off=True)
+    bed, _ = modal_rates(case_dict(porous=True, **common), modes=3, depth=0.2)
+    solid, _ = modal_rates(case_dict(porous=False, **common), modes=3, depth=0.2)
+    for (n, _, f_bed, r_bed), (_, _, f_solid, r_solid) in zip(bed, solid):
+        f, theory = darcy_wave_mode(n * math.pi, depth=0.2, bed_depth=0.2, porosity=0.39,
+                                    permeability=mcdougal_permeability(0.0055, 0.39))
+        assert abs(f_bed / f - 1.0) < 0.04 and abs(f_solid / f - 1.0) < 0.04, (n, f, f_bed, f_solid)
+        assert r_solid < 0.0, (n, r_solid)  # at rest, the step damps the wave slightly
+        assert (r_solid - r_bed) / theory == pytest.approx(1.0, abs=0.15), (n, r_solid - r_bed, theory)
+
+
+def test_darcy_wave_mode_first_order_is_the_energy_argument():
+    """The root of the dispersion relation (1') tends to the first-order rate (1) as the bed's
+    conductivity falls (K_h k / omega -> 0), and its frequency to the solid-floor wave's."""
+    import math
+
+    from ispher.porous.wave_damping import darcy_damping_rate, darcy_wave_mode
+
+    k, h, hp, n = math.pi, 0.2, 0.2, 0.39
+    for kp in (1e-10, 1e-11):
+        f, rate = darcy_wave_mode(k, depth=h, bed_depth=hp, porosity=n, permeability=kp)
+        first = darcy_damping_rate(k, depth=h, bed_depth=hp, conductivity=kp * G / 1e-6)
+        assert rate == pytest.approx(first, rel=2e-3)
+        assert f == pytest.approx(math.sqrt(G * k * math.tanh(k * h)) / (2 * math.pi), rel=1e-3)
+
+
+def test_solitary_attenuation_long_wave_limit_is_packwood_peregrine():
+    """The adiabatic energy balance of ispher.porous.wave_damping with the thin-bed, long-wave
+    dissipation reproduces the thesis's Packwood & Peregrine formula (0.694 at 36 m,
+    FORMULAS.md); with the bed's and the water's finite depths it dissipates less (0.789)."""
+    from ispher.porous.properties import hydraulic_conductivity, mcdougal_permeability
+    from ispher.porous.wave_damping import packwood_peregrine, solitary_attenuation
+
+    kh = hydraulic_conductivity(mcdougal_permeability(0.0055, 0.39), 1e-6, G)
+    x = np.array([5.0, 20.0, 36.0])
+    kw = dict(hi=0.11, h0=0.4, hp=0.4, conductivity=kh)
+    formula = packwood_peregrine(x, **kw)
+    assert formula[-1] == pytest.approx(0.695, abs=0.002)
+    np.testing.assert_allclose(solitary_attenuation(x, long_wave=True, **kw), formula, rtol=1e-5)
+    finite = solitary_attenuation(x, **kw)
+    assert np.all(finite > formula) and finite[-1] == pytest.approx(0.789, abs=0.002)

@@ -13,7 +13,8 @@ difference at the data points, and a plot. ``--bed`` runs cases/porous_bed.yaml 
 the crest height H(x) / H_i, and with ``--control DIR`` (a run of cases/porous_bed_control.yaml,
 the same wave over a solid floor) the ratio H_bed / H_solid gauge by gauge, which takes out
 what the numerics alone do to the wave, with Packwood & Peregrine (1980) as the thesis reads it
-(FORMULAS.md: H/H_i = 1/(1 + C_s H_i x / h0^2), C_s = 0.4 K_h h_p / (C_0 h0)), and the pressure
+(FORMULAS.md: H/H_i = 1/(1 + C_s H_i x / h0^2), C_s = 0.4 K_h h_p / (C_0 h0)) and with the same
+energy balance over the bed's and the water's finite depths (ispher.porous.wave_damping), and the pressure
 pairs 1 mm either side of the interface (difference over the local peak dynamic pressure,
 goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
 measured speed against the Darcy-Forchheimer law. ``--breakwater`` runs
@@ -27,7 +28,6 @@ thesis's laws in every case: nothing is fitted to the data compared with.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 
@@ -95,14 +95,6 @@ def liu(args):
     print(f"wrote {path}")
 
 
-def packwood_peregrine(x, *, hi, h0, hp, kp, nu=1e-6):
-    """H/H_i of FORMULAS.md (thesis 6.11-6.14 as read): 1 / (1 + C_s H_i x / h0^2)."""
-    kh = kp * G / nu
-    c0 = math.sqrt(G * h0) * (1.0 + hi / (2.0 * h0))
-    cs = 0.4 * kh * hp / (c0 * h0)
-    return 1.0 / (1.0 + cs * hi * np.asarray(x) / h0 ** 2)
-
-
 def crest_heights(pr, x_bed):
     """(distance over the bed, crest height) of the gauges ``G<x>`` the crest has passed: its
     maximum must come at least 0.5 s before the record ends (a gauge the wave has not reached
@@ -121,6 +113,8 @@ def crest_heights(pr, x_bed):
 
 def bed(args):
     from ispher.case import load_case
+    from ispher.porous.properties import hydraulic_conductivity
+    from ispher.porous.wave_damping import packwood_peregrine, solitary_attenuation
 
     out = Path(args.out or "out/porous_bed")
     case_path = ROOT / "cases" / "porous_bed.yaml"
@@ -132,6 +126,7 @@ def bed(args):
     h_p = max(p[1] for p in zone.polygon)
     h0 = 0.8 - h_p
     hi = case.waves.paddle.goring.amplitude
+    kh = hydraulic_conductivity(zone.permeability, case.fluid.viscosity, G)
     runs = [(out, "ispher")] + [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in args.also]
     control = {}
     if args.control:  # the same wave over a solid floor (cases/porous_bed_control.yaml), gauge by gauge
@@ -147,14 +142,15 @@ def bed(args):
         if not len(rows):
             continue
         dist, crest = rows[:, 0], rows[:, 1]
-        theory = packwood_peregrine(dist, hi=hi, h0=h0, hp=h_p, kp=zone.permeability)
+        theory = packwood_peregrine(dist, hi=hi, h0=h0, hp=h_p, conductivity=kh)
+        finite = solitary_attenuation(dist, hi=hi, h0=h0, hp=h_p, conductivity=kh)
         print(f"H_i = {hi} m (paddle target); crest at the first gauge (x = {dist[0] + x_bed:g} m): {crest[0]:.4f} m")
         ratio = np.array([c / control.get(round(d, 6), np.nan) for d, c in zip(dist, crest)])
         print("\n| distance over the bed (m) | H/H_i | H/H(first gauge) | H / H(solid-floor control) | "
-              "Packwood & Peregrine |\n|---|---|---|---|---|")
-        for d, c, q, th in zip(dist, crest, ratio, theory):
+              "Packwood & Peregrine | linear Darcy, finite depths |\n|---|---|---|---|---|---|")
+        for d, c, q, th, fd in zip(dist, crest, ratio, theory, finite):
             if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
-                print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {q:.3f} | {th:.3f} |")
+                print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {q:.3f} | {th:.3f} | {fd:.3f} |")
         ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
         if control:
             ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H(solid-floor control)")
@@ -170,10 +166,14 @@ def bed(args):
             peak = max(np.nanmax(a), np.nanmax(b))
             print(f"| {x} | {np.nanmax(a):.0f} / {np.nanmax(b):.0f} | {abs(np.nanmax(a) - np.nanmax(b)) / peak:.1%} | "
                   f"{np.nanmax(np.abs(a - b)) / peak:.1%} |")
-    print("\n(Packwood & Peregrine at 36 m: 0.695 by the formula; the thesis SPH: 0.672)")
+    print("\n(Packwood & Peregrine at 36 m: 0.694 by the formula, its thin-bed long-wave limit; with the "
+          f"bed's and the water's finite depths (ispher.porous.wave_damping): "
+          f"{solitary_attenuation(36.0, hi=hi, h0=h0, hp=h_p, conductivity=kh):.3f}; the thesis SPH: 0.672)")
     xx = np.linspace(0, 38.0, 200)
-    ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=h_p, kp=zone.permeability), "k--",
-            label="Packwood & Peregrine (1980), as the thesis reads it")
+    ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=h_p, conductivity=kh), "k--",
+            label="Packwood & Peregrine (1980), as the thesis reads it (thin bed, long wave)")
+    ax.plot(xx, solitary_attenuation(xx, hi=hi, h0=h0, hp=h_p, conductivity=kh), "k:",
+            label="linear Darcy with the finite depths (docs/porous.md)")
     ax.plot([36.0], [0.672], "r^", label="thesis SPH at 36 m")
     ax.set_ylabel("H / H_i")
     if control:
@@ -214,8 +214,15 @@ def breakwater(args):
           f"{np.nanmax(np.abs(a - b)) / dyn:.1%} of the peak dynamic pressure {dyn:.0f} Pa")
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4))
+    d0 = case.particles.spacing
     for g in ("WG1", "WG2"):
-        ax.plot(t, pr[g], label=f"{g}")
+        ax.plot(t, pr[g], label=f"{g}, D0 = {d0:g} m")
+    for folder, label in (tuple(a.split("=", 1)) if "=" in a else (a, a) for a in args.also):
+        other = load_run(folder)["probes"]
+        for g, style in (("WG1", ":"), ("WG2", "--")):
+            k = int(np.nanargmax(other[g]))
+            print(f"{label}: {g} crest {other[g][k]:.4f} m at {other['t'][k]:.3f} s")
+            ax.plot(other["t"], other[g], style, lw=1.0, label=f"{g}, {label}")
     ax.set_ylabel("eta (m)")
     save_figure(fig, ax, args.fig_dir or out, "breakwater_gauges.png",
                 title="submerged porous breakwater: free surface 1.8 m before (WG1) and after (WG2) it",
@@ -289,7 +296,8 @@ def main():
                     help="--bed: the run folder of cases/porous_bed_control.yaml (solid floor); its crest "
                          "heights divide the bed's, gauge by gauge")
     ap.add_argument("--also", action="append", default=[],
-                    help="--bed: another run folder to overlay, DIR or DIR=LABEL (e.g. averaging none)")
+                    help="--bed, --breakwater: another run folder to overlay, DIR or DIR=LABEL (e.g. averaging "
+                         "none, or another D0)")
     args = ap.parse_args()
     (liu if args.liu else bed if args.bed else breakwater if args.breakwater else darcy)(args)
 
