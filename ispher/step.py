@@ -212,8 +212,8 @@ class ISPHStep:
     SHIFT_CLUMP_DISTANCE = 0.7
     #: velocity-scaled shifting ``D = A hs |u| dt`` (Skillen et al. 2013), A; 0 = off
     SHIFT_VELOCITY = 2.0
-    #: velocity-scaled shifting near the surface: "surface_tangential" or "near_tangential"
-    #: (every particle within 2h of the surface along it)
+    #: velocity-scaled shifting near the surface: "surface_tangential", "near_tangential"
+    #: (every particle within 2h of the surface along it) or "off" (none within 2h of the surface)
     SHIFT_VELOCITY_NEAR = "near_tangential"
     #: smoothing length of the shifting kernel, in D0 (square lattice stable for it)
     SHIFT_H = 0.9
@@ -269,7 +269,7 @@ class ISPHStep:
                                      ("DENSITY_EXPANSION", self.DENSITY_EXPANSION, ("full_support", "never")),
                                      ("SHIFT_NEAR", self.SHIFT_NEAR, ("surface_tangential", "off")),
                                      ("SHIFT_VELOCITY_NEAR", self.SHIFT_VELOCITY_NEAR,
-                                      ("near_tangential", "surface_tangential"))):
+                                      ("near_tangential", "surface_tangential", "off"))):
             if value not in allowed:
                 raise ValueError(f"ISPHStep.{name} = {value!r}: expected one of {allowed}")
         if self.FREE_SURFACE == "ghost" and self.GRADIENT != "renormalised":
@@ -696,6 +696,8 @@ class ISPHStep:
         if self.SHIFT_VELOCITY > 0.0:
             speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))
             c = self.SHIFT_VELOCITY * speed * dt / self.hs
+            if self.SHIFT_VELOCITY_NEAR == "off":
+                c[near] = 0.0
             dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], vtang, nf, offsets, indices,
                                          self.hs, self.norm_s, c, cap)
         return dr

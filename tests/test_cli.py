@@ -62,3 +62,26 @@ def test_run_writes_the_output_contract(tmp_path):
     names = {a.get("Name") for g in grids for a in g.iter("Attribute")}
     assert {"pressure", "velocity", "density", "kind", "free_surface"} <= names
     assert (out / "particles.pvd").exists()
+
+
+def test_run_variant_changes_the_step_and_rejects_unknown_options(tmp_path):
+    """tools/run_variant.py sets ISPHStep options for one `ispher run` (developers' A/B runs): the
+    thesis's Dirichlet surface gives another bottom pressure than the default ghost surface, and a
+    name that is not an option stops before anything runs."""
+    from conftest import ROOT
+
+    f = tmp_path / "tank.yaml"
+    f.write_text(yaml.safe_dump(tank_case(d0=0.04, end=0.02)))
+    tool = str(ROOT / "tools" / "run_variant.py")
+    runs = {}
+    for label, attrs in (("default", []), ("dirichlet", ["FREE_SURFACE=dirichlet", "GRADIENT=symmetric"])):
+        out = tmp_path / label
+        r = subprocess.run([sys.executable, tool, *attrs, "--", "run", str(f), "--out", str(out), "--quiet"],
+                           capture_output=True, text=True, timeout=600)
+        assert r.returncode == 0, r.stderr
+        runs[label] = np.loadtxt(out / "probes.csv", delimiter=",", skiprows=1)[-1, 1]
+    assert abs(runs["default"] - runs["dirichlet"]) > 1.0, runs  # Pa
+    r = subprocess.run([sys.executable, tool, "NOT_AN_OPTION=1", "--", "run", str(f), "--out", str(tmp_path / "x")],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode != 0 and "NOT_AN_OPTION" in r.stderr and "SHIFT" in r.stderr
+    assert not (tmp_path / "x").exists()
