@@ -3,7 +3,6 @@
 The physics runs are coarse versions of ``tools/validate_solitary.py`` with looser,
 stated tolerances; the unit tests check the formulas against their equations.
 """
-import copy
 import math
 
 import numpy as np
