@@ -84,7 +84,7 @@ import scipy.sparse as sp
 from .engine import operators as ops
 from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
-from .engine.turbulence import sps_acceleration
+from .engine.turbulence import corrected_gradient, corrected_kernel_factors, sps_acceleration
 from .guards import SimulationFailed, StateGuard
 from .porous.interface import interface_average
 from .porous.media import runtime_porous
@@ -212,6 +212,9 @@ class ISPHStep:
     SHIFT_CLUMP_DISTANCE = 0.7
     #: velocity-scaled shifting ``D = A hs |u| dt`` (Skillen et al. 2013), A; 0 = off
     SHIFT_VELOCITY = 2.0
+    #: what scales the velocity-scaled shift: "speed" (``D = A hs |u| dt``, Skillen et al. 2013) or
+    #: "strain" (``D = A hs^2 |S| dt``, |S| the strain rate: Galilean invariant; an experiment)
+    SHIFT_VELOCITY_SCALE = "speed"
     #: velocity-scaled shifting near the surface: "surface_tangential", "near_tangential"
     #: (every particle within 2h of the surface along it) or "off" (none within 2h of the surface)
     SHIFT_VELOCITY_NEAR = "near_tangential"
@@ -269,7 +272,8 @@ class ISPHStep:
                                      ("DENSITY_EXPANSION", self.DENSITY_EXPANSION, ("full_support", "never")),
                                      ("SHIFT_NEAR", self.SHIFT_NEAR, ("surface_tangential", "off")),
                                      ("SHIFT_VELOCITY_NEAR", self.SHIFT_VELOCITY_NEAR,
-                                      ("near_tangential", "surface_tangential", "off"))):
+                                      ("near_tangential", "surface_tangential", "off")),
+                                     ("SHIFT_VELOCITY_SCALE", self.SHIFT_VELOCITY_SCALE, ("speed", "strain"))):
             if value not in allowed:
                 raise ValueError(f"ISPHStep.{name} = {value!r}: expected one of {allowed}")
         if self.FREE_SURFACE == "ghost" and self.GRADIENT != "renormalised":
@@ -694,13 +698,25 @@ class ISPHStep:
             dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], tang, nf, offsets, indices,
                                          self.hs, self.norm_s, c, cap)
         if self.SHIFT_VELOCITY > 0.0:
-            speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))
-            c = self.SHIFT_VELOCITY * speed * dt / self.hs
+            if self.SHIFT_VELOCITY_SCALE == "strain":
+                c = self.SHIFT_VELOCITY * self._strain_rate(x, u, offsets, indices) * dt
+            else:
+                speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))
+                c = self.SHIFT_VELOCITY * speed * dt / self.hs
             if self.SHIFT_VELOCITY_NEAR == "off":
                 c[near] = 0.0
             dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], vtang, nf, offsets, indices,
                                          self.hs, self.norm_s, c, cap)
         return dr
+
+    def _strain_rate(self, x, u, offsets, indices):
+        """``|S| = sqrt(2 S_ij S_ij)`` (1/s) of the fluid particles, by the corrected gradient over
+        fluid and wall particles (the SPS operator of thesis 3.7)."""
+        nf, nc = self.P.n_fluid, self.P.n_centre
+        factors = corrected_kernel_factors(x, self.volume0, nc, offsets, indices, self.h, self.norm)
+        g = corrected_gradient(x, self.volume0, factors, u, nf, nc, offsets, indices, self.h, self.norm)
+        s01 = 0.5 * (g[:, 0, 1] + g[:, 1, 0])
+        return np.sqrt(2.0 * (g[:, 0, 0] ** 2 + g[:, 1, 1] ** 2 + 2.0 * s01 ** 2))
 
     @property
     def wall_crossings(self) -> int:

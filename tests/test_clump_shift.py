@@ -39,3 +39,26 @@ def test_the_clump_shift_separates_a_close_pair_at_alpha_zero(make_tank):
 
 def test_the_clump_shift_is_off_for_alpha_above_zero(make_tank):
     assert _closest_after(make_tank, 0.05, 0.1) == pytest.approx(_closest_after(make_tank, 0.05, 0.0), abs=1e-12)
+
+
+def test_strain_rate_of_the_strain_scaled_shift_is_exact_for_a_linear_flow(make_tank):
+    """ISPHStep.SHIFT_VELOCITY_SCALE = "strain" scales the shift by |S| = sqrt(2 S_ij S_ij): for
+    u = (gamma y, 0) that is gamma, for a solid rotation 0 and for a uniform stream 0 (Galilean
+    invariant, where the |u|-scaled shift is not), at every particle with a full support."""
+    from ispher.engine.neighbours import build_neighbour_list
+    from ispher.simulation import Simulation
+
+    sim = Simulation(make_tank(d0=D0, end=1.0), out_dir=None, progress=False)
+    st, P = sim.stepper, sim.particles
+    nf, nc = P.n_fluid, P.n_centre
+    offsets, indices = build_neighbour_list(P.x, nc, 2.0 * st.h)
+    y = P.x[:, 1] - 0.2
+    x = P.x[:, 0] - 0.2
+    inner = (np.abs(x[:nf]) < 0.1) & (np.abs(y[:nf]) < 0.1)
+    for field, expect in ((np.column_stack([0.3 * y, 0 * y]), 0.3), (np.column_stack([-y, x]) * 0.5, 0.0),
+                          (np.column_stack([0 * y + 2.0, 0 * y - 1.0]), 0.0)):
+        u = np.zeros_like(P.u)
+        u[:nc] = field[:nc]
+        s = st._strain_rate(P.x, u, offsets, indices)
+        assert s.shape == (nf,)
+        np.testing.assert_allclose(s[inner], expect, atol=1e-9)
