@@ -84,7 +84,7 @@ import scipy.sparse as sp
 from .engine import operators as ops
 from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order
-from .engine.turbulence import corrected_gradient, corrected_kernel_factors, sps_acceleration
+from .engine.turbulence import corrected_kernel_factors, sps_acceleration, strain_rate
 from .guards import SimulationFailed, StateGuard
 from .porous.interface import interface_average
 from .porous.media import runtime_porous
@@ -714,9 +714,7 @@ class ISPHStep:
         fluid and wall particles (the SPS operator of thesis 3.7)."""
         nf, nc = self.P.n_fluid, self.P.n_centre
         factors = corrected_kernel_factors(x, self.volume0, nc, offsets, indices, self.h, self.norm)
-        g = corrected_gradient(x, self.volume0, factors, u, nf, nc, offsets, indices, self.h, self.norm)
-        s01 = 0.5 * (g[:, 0, 1] + g[:, 1, 0])
-        return np.sqrt(2.0 * (g[:, 0, 0] ** 2 + g[:, 1, 1] ** 2 + 2.0 * s01 ** 2))
+        return strain_rate(x, u, self.volume0, factors, nf, nc, offsets, indices, self.h, self.norm)[1]
 
     @property
     def wall_crossings(self) -> int:

@@ -65,7 +65,7 @@ def case_dict(*, spacing, length, depth, bed, end, cf_off, porous=True):
 
 def ring(data, *, amplitude, depth, floor):
     """Run the tank with mode 1 started at ``amplitude``. Returns the rows (t, modal velocity amplitude
-    over its initial value), the run's result, its wall time, K_p (None without a bed) and omega."""
+    over its initial value), the run's result, its wall time and omega."""
     from ispher.case import case_from_dict
     from ispher.simulation import Simulation
 
@@ -101,8 +101,7 @@ def ring(data, *, amplitude, depth, floor):
     t0 = time.perf_counter()
     res = sim.run(on_step=[sample])
     wall = time.perf_counter() - t0
-    kp = case.porous.zones[0].permeability if case.porous is not None else None
-    return np.asarray(rows), res, wall, kp, omega
+    return np.asarray(rows), res, wall, omega
 
 
 def decay_rate(rows, omega, skip_periods=1.0):
@@ -124,11 +123,11 @@ def decay_rate(rows, omega, skip_periods=1.0):
     def model(tt, amp, rate, w, phi, c):
         return amp * np.exp(-rate * tt) * np.cos(w * tt + phi) + c
 
-    p0 = (float(np.max(np.abs(a[late]))), 0.0, omega, 0.0, 0.0)
+    amp0 = float(np.max(np.abs(a[late])))
     best = None
     for phi in np.linspace(0.0, 2.0 * math.pi, 8, endpoint=False):  # the phase is not known a priori
         try:
-            fit, _ = curve_fit(model, t[late], a[late], p0=(p0[0], 0.0, omega, phi, 0.0), maxfev=20000)
+            fit, _ = curve_fit(model, t[late], a[late], p0=(amp0, 0.0, omega, phi, 0.0), maxfev=20000)
         except RuntimeError:
             continue
         err = float(np.sum((model(t[late], *fit) - a[late]) ** 2))
@@ -156,26 +155,35 @@ def modal_rates(data, *, modes, depth):
     return out, time.perf_counter() - t0
 
 
-def linear_check(args, common):
-    """``--linear``: bed minus control damping of modes 1..N against eq. (1), no time integration."""
+def theory(common, n):
+    """Mode ``n`` over the bed of ``case_dict(**common)``: (K_h, first-order rate (1), frequency and
+    rate of the dispersion relation (1')), from the resolved case's K_p and porosity."""
+    from ispher.case import case_from_dict
     from ispher.porous.properties import hydraulic_conductivity
 
+    case = case_from_dict(case_dict(porous=True, **common), source="<bed>")
+    zone = case.porous.zones[0]
+    kh = hydraulic_conductivity(zone.permeability, case.fluid.viscosity, G)
+    k = n * math.pi / common["length"]
+    first = darcy_damping_rate(k, depth=common["depth"], bed_depth=common["bed"], conductivity=kh)
+    f_exact, exact = darcy_wave_mode(k, depth=common["depth"], bed_depth=common["bed"], porosity=zone.porosity,
+                                     permeability=zone.permeability, viscosity=case.fluid.viscosity)
+    return kh, first, f_exact, exact
+
+
+def linear_check(args, common):
+    """``--linear``: bed minus control damping of modes 1..N against eq. (1'), no time integration."""
     rates = {}
     for porous in (True, False):
         data = case_dict(porous=porous, **common)
         rates[porous], wall = modal_rates(data, modes=args.modes, depth=args.depth)
         print(f"{data['name']}: Jacobian and modes in {wall:.0f} s")
-    from ispher.case import case_from_dict
-    zone = case_from_dict(case_dict(porous=True, **common), source="<bed>").porous.zones[0]
-    kh = hydraulic_conductivity(zone.permeability, 1e-6, G)
-    print(f"D0 = {args.spacing} m ({args.depth / args.spacing:.0f} particles over h), K_h = {kh:.4f} m/s\n"
+    print(f"D0 = {args.spacing} m ({args.depth / args.spacing:.0f} particles over h), "
+          f"K_h = {theory(common, 1)[0]:.4f} m/s\n"
           "| mode | f theory (1') / bed / control (Hz) | rate bed / control (1/s) | bed damping (1/s) | "
           "theory (1) / (1') (1/s) | bed damping / (1') |\n|---|---|---|---|---|---|")
     for (n, _, fb, rb), (_, _, fc, rc) in zip(rates[True], rates[False]):
-        k = n * math.pi / args.length
-        first = darcy_damping_rate(k, depth=args.depth, bed_depth=args.bed, conductivity=kh)
-        f_exact, exact = darcy_wave_mode(k, depth=args.depth, bed_depth=args.bed, porosity=zone.porosity,
-                                         permeability=zone.permeability)
+        _, first, f_exact, exact = theory(common, n)
         print(f"| {n} | {f_exact:.4f} / {fb:.4f} / {fc:.4f} | {rb:+.4f} / {rc:+.4f} | {rc - rb:.4f} | "
               f"{first:.4f} / {exact:.4f} | {(rc - rb) / exact:.3f} |")
 
@@ -211,10 +219,10 @@ def main(argv=None):
         if args.only and porous != (args.only == "bed"):
             continue
         data = case_dict(porous=porous, **common)
-        rows, res, wall, kp, omega = ring(data, amplitude=args.amplitude, depth=args.depth,
-                                          floor=args.bed if porous else 0.0)
+        rows, res, wall, omega = ring(data, amplitude=args.amplitude, depth=args.depth,
+                                      floor=args.bed if porous else 0.0)
         rate, period, peaks = decay_rate(rows, omega)
-        out[porous] = (rate, kp)
+        out[porous] = rate
         if args.peaks:
             print("  extremes:", " ".join(f"{tp:.2f}:{ap_:.4f}" for tp, ap_ in peaks))
         print(f"{data['name']}: status {res.status}, {len(rows)} steps, {wall:.0f} s wall; "
@@ -222,15 +230,11 @@ def main(argv=None):
               f"(linear theory {2 * math.pi / omega:.3f} s); amplitude {peaks[0, 1]:.3f} -> {peaks[-1, 1]:.3f}")
     if args.only:
         return
-    from ispher.porous.properties import hydraulic_conductivity
-
-    k = math.pi / args.length
-    kh = hydraulic_conductivity(out[True][1], 1e-6, G)
-    first = darcy_damping_rate(k, depth=args.depth, bed_depth=args.bed, conductivity=kh)
-    _, exact = darcy_wave_mode(k, depth=args.depth, bed_depth=args.bed, porosity=0.39, permeability=out[True][1])
-    bed = out[True][0] - out[False][0]
-    print(f"bed damping (bed run minus control): {bed:.4f} /s; Darcy theory (K_h = {kh:.4f} m/s, k = {k:.3f} /m): "
-          f"{exact:.4f} /s by the dispersion relation (first order {first:.4f}); ratio {bed / exact:.3f}")
+    kh, first, _, exact = theory(common, 1)
+    bed = out[True] - out[False]
+    print(f"bed damping (bed run minus control): {bed:.4f} /s; Darcy theory (K_h = {kh:.4f} m/s, "
+          f"k = {math.pi / args.length:.3f} /m): {exact:.4f} /s by the dispersion relation (first order "
+          f"{first:.4f}); ratio {bed / exact:.3f}")
 
 
 if __name__ == "__main__":

@@ -95,6 +95,11 @@ def liu(args):
     print(f"wrote {path}")
 
 
+def overlays(also):
+    """``--also`` values, ``DIR`` or ``DIR=LABEL``, as (folder, label) pairs."""
+    return [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in also]
+
+
 def crest_heights(pr, x_bed):
     """(distance over the bed, crest height) of the gauges ``G<x>`` the crest has passed: its
     maximum must come at least 0.5 s before the record ends (a gauge the wave has not reached
@@ -127,7 +132,7 @@ def bed(args):
     h0 = 0.8 - h_p
     hi = case.waves.paddle.goring.amplitude
     kh = hydraulic_conductivity(zone.permeability, case.fluid.viscosity, G)
-    runs = [(out, "ispher")] + [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in args.also]
+    runs = [(out, "ispher")] + overlays(args.also)
     control = {}
     if args.control:  # the same wave over a solid floor (cases/porous_bed_control.yaml), gauge by gauge
         c_rows = crest_heights(load_run(args.control)["probes"], x_bed)
@@ -217,7 +222,7 @@ def breakwater(args):
     d0 = case.particles.spacing
     for g in ("WG1", "WG2"):
         ax.plot(t, pr[g], label=f"{g}, D0 = {d0:g} m")
-    for folder, label in (tuple(a.split("=", 1)) if "=" in a else (a, a) for a in args.also):
+    for folder, label in overlays(args.also):
         other = load_run(folder)["probes"]
         for g, style in (("WG1", ":"), ("WG2", "--")):
             k = int(np.nanargmax(other[g]))

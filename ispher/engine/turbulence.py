@@ -137,20 +137,27 @@ def corrected_gradient(x, volume, factors, field, n_out, n_centre, offsets, indi
 
 
 @jit
-def sps_eddy_viscosity(x, u, volume, factors, n_centre, offsets, indices, h, norm, cs_x2):
-    """Strain rate and eddy viscosity of every centre (thesis eq. 3.30-3.33).
-
-    Returns ``(strain, nu_t)``: ``strain[a] = (S_xx, S_yy, S_xy)`` (3.32) from the
-    corrected velocity gradient (3.33), ``nu_t[a] = cs_x2 |S|`` (3.30),
-    ``|S| = sqrt(2 S_ij S_ij)`` (3.31), ``cs_x2 = (C_s X)^2``.
-    """
-    g = corrected_gradient(x, volume, factors, u, n_centre, n_centre, offsets, indices, h, norm)
-    strain = np.empty((n_centre, 3))
+def strain_rate(x, u, volume, factors, n_out, n_centre, offsets, indices, h, norm):
+    """Strain rate of the first ``n_out`` particles (thesis eq. 3.31-3.33): ``(strain, modulus)``,
+    ``strain[a] = (S_xx, S_yy, S_xy)`` (3.32) from the corrected velocity gradient (3.33) over the
+    centres ``b < n_centre``, ``modulus[a] = |S| = sqrt(2 S_ij S_ij)`` (3.31)."""
+    g = corrected_gradient(x, volume, factors, u, n_out, n_centre, offsets, indices, h, norm)
+    strain = np.empty((n_out, 3))
     strain[:, 0] = g[:, 0, 0]
     strain[:, 1] = g[:, 1, 1]
     strain[:, 2] = 0.5 * (g[:, 0, 1] + g[:, 1, 0])
-    nu_t = cs_x2 * np.sqrt(2.0 * (strain[:, 0] ** 2 + strain[:, 1] ** 2 + 2.0 * strain[:, 2] ** 2))
-    return strain, nu_t
+    return strain, np.sqrt(2.0 * (strain[:, 0] ** 2 + strain[:, 1] ** 2 + 2.0 * strain[:, 2] ** 2))
+
+
+@jit
+def sps_eddy_viscosity(x, u, volume, factors, n_centre, offsets, indices, h, norm, cs_x2):
+    """Strain rate and eddy viscosity of every centre (thesis eq. 3.30-3.33).
+
+    Returns ``(strain, nu_t)``: ``strain[a] = (S_xx, S_yy, S_xy)`` (:func:`strain_rate`),
+    ``nu_t[a] = cs_x2 |S|`` (3.30), ``cs_x2 = (C_s X)^2``.
+    """
+    strain, modulus = strain_rate(x, u, volume, factors, n_centre, n_centre, offsets, indices, h, norm)
+    return strain, cs_x2 * modulus
 
 
 @jit_parallel
