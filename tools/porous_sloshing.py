@@ -16,7 +16,7 @@ Two tanks each time: over the bed, and a control with the same clear water on a 
 ``--linear``: no time integration. The Jacobian of one step about the tank at rest
 (``ispher.linear_stability``) and, for modes 1..N, its eigenvalue nearest the linear mode's
 frequency (``mode_near``): a table of frequencies, rates and bed damping over theory.
-About 15 s at D0 = 0.04 m, 1 min at 0.025 m, 12 min at 0.0133 m on one thread.
+About 15 s at D0 = 0.04 m, 1 min at 0.025 m, 15 min at 0.0133 m on one thread.
 
 Otherwise: mode 1 is started as the linear mode's velocity field in the clear water (the bed
 at rest) with amplitude ``--amplitude`` and left to ring to ``--end``. The amplitude is the
