@@ -163,6 +163,10 @@ def half_plane_tables(h, norm, eta2, rho0, n=1600):
             "bt": beyond((Wr * X * X).sum(axis=0) * area)}
 
 
+#: the arguments of the pressure gradient for "no porous interface" (see ``ISPHStep._gradient``)
+NO_JUMP = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2)))
+
+
 class ISPHStep:
     """The numerics of one step, configured once from the case.
 
@@ -235,6 +239,12 @@ class ISPHStep:
     #: Courant number of the spray (ballistic, P = 0): its fastest particle may move this many D0
     #: per step; the bulk keeps time.cfl (applied when larger than time.cfl; 0 = spray counts as bulk)
     SPRAY_COURANT = 0.5
+    #: pressure gradient of a particle near a porous-fluid interface: "across" (the plain pressures of
+    #: every neighbour: the kink of P there is smeared over 2h) or "jump" (a neighbour across the
+    #: interface counts with its pressure carried over the kink that the bed's drag makes,
+    #: ``ispher.porous.media.PorousMedia.pressure_jump``: right in a Darcy column, worse pressure pairs
+    #: under a solitary wave; docs/porous.md, "Pressure gradient at the interface")
+    INTERFACE_GRADIENT = "across"
 
     def __init__(self, case, particles, scene):
         self.case = case
@@ -357,9 +367,12 @@ class ISPHStep:
         if porous is not None:
             # porosity n, drag rate D and PPE coefficient c = n / (1 + dt D) at r^t (thesis 6.4, 6.7)
             porosity, drag, coef = porous.state(x, u, nf, nc, dt)
+            jump = None
+            if self.INTERFACE_GRADIENT == "jump":  # the kink of P at an interface, for the gradient
+                jump = porous.pressure_jump(x, u, drag, porosity, nf, 2.0 * h + 2.0 * self.skin, rho0)
             acc = porosity[:nf, None] * self.g
         else:
-            coef = None
+            coef = jump = None
             acc = np.broadcast_to(self.g, (nf, 2)).copy()
         if self.viscous:
             acc += ops.laminar_viscosity(x, u, P.rho, P.mass, nf, nc, offsets, indices, h, norm,
@@ -471,7 +484,7 @@ class ISPHStep:
         self._dummy_pressure(p_new, x)
 
         # 4. correction at r*, 5. move
-        grad = self._gradient(x_star, p_new, offsets, indices, sf)
+        grad = self._gradient(x_star, p_new, offsets, indices, sf, jump)
         u_new = u_star
         if porous is not None:
             grad *= coef[:nf, None]  # -(n / rho) grad P with the implicit drag: c = n / (1 + dt D)
@@ -656,12 +669,15 @@ class ISPHStep:
         hyd[off] = 0.0
         return bal, hyd, off
 
-    def _gradient(self, x, p, offsets, indices, sf):
-        """``grad P / rho0`` of the fluid particles (``p`` with the dummy pressures set)."""
+    def _gradient(self, x, p, offsets, indices, sf, jump=None):
+        """``grad P / rho0`` of the fluid particles (``p`` with the dummy pressures set; ``jump``:
+        ``(medium, rel, K)`` of :meth:`~ispher.porous.media.PorousMedia.pressure_jump`, the kink of P
+        at a porous interface, or None)."""
         nf, h, norm, rho0 = self.P.n_fluid, self.h, self.norm, self.rho0
         if self.GRADIENT == "renormalised":
             return ops.renormalised_pressure_gradient(x, p, self.volume0, sf["skip"], rho0, nf, offsets, indices,
-                                                      h, norm, sf["t_ghost"], sf["r_ghost"])
+                                                      h, norm, sf["t_ghost"], sf["r_ghost"],
+                                                      *(NO_JUMP if jump is None else jump))
         return ops.symmetric_pressure_gradient(x, p, self.P.mass, rho0, nf, offsets, indices, h, norm)
 
     def _dummy_pressure(self, p, x):

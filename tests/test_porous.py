@@ -219,6 +219,82 @@ def test_darcy_forchheimer_column_within_5_percent():
                                              viscosity=1e-6) < 0.7
 
 
+def test_interface_gradient_is_exact_for_the_pressure_kink_of_the_bed_drag():
+    """P continuous across a tilted interface, its normal gradient jumping by the drag force
+    density K = rho D u / n going into the bed: the renormalised gradient with the neighbours
+    across carried over the kink (ispher.engine.operators) is exact on both sides; the plain
+    sum smears the kink over 2h."""
+    from ispher.engine import operators as ops
+    from ispher.engine.kernel import kernel_norm
+    from ispher.engine.neighbours import build_neighbour_list
+    from ispher.geometry.lattice import block_lattice
+
+    d0, h = 0.01, 0.013
+    x = block_lattice((0.0, 0.0), (0.3, 0.3), d0)
+    n = len(x)
+    a, b = np.array([0.0, 0.13]), np.array([0.3, 0.17])  # the interface line, bed below
+    t = (b - a) / np.linalg.norm(b - a)
+    normal = np.array([-t[1], t[0]])  # out of the bed
+    s = (x - a) @ normal  # signed distance, < 0 in the bed
+    rel = s[:, None] * normal[None, :]  # offset from the nearest interface point
+    medium = np.where(s < 0.0, 0, -1)
+    K = np.where((s < 0.0)[:, None], 1000.0 * 80.0 / 0.39 * np.array([0.02, -0.05]), 0.0)
+    g_clear = np.array([1500.0, -9810.0])
+    p = 2000.0 + x @ g_clear - np.where(s < 0.0, (rel * K).sum(1), 0.0)
+    g_bed = g_clear - normal * (normal @ K[s < 0.0][0])
+    offsets, indices = build_neighbour_list(x, n, 2 * h)
+    vol = np.full(n, d0 * d0)
+    args = (x, p, vol, np.zeros(n, bool), 1.0, n, offsets, indices, h, kernel_norm(h), np.zeros((n, 3)),
+            np.zeros((n, 2)))
+    jump = ops.renormalised_pressure_gradient(*args, medium, rel, K)
+    plain = ops.renormalised_pressure_gradient(*args, np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2)))
+    inner = np.all((x > 3 * h) & (x < 0.3 - 3 * h), axis=1)
+    near = inner & (np.abs(s) < 2 * h)
+    exact = np.where((s < 0.0)[:, None], g_bed, g_clear)
+    scale = np.abs(g_clear).max()
+    assert np.abs(jump[inner] - exact[inner]).max() < 1e-9 * scale
+    assert np.abs(plain[near] - exact[near]).max() > 0.3 * np.abs(g_bed - g_clear).max()
+
+
+def column_interface_pressure(d0=0.01, end=0.5, averaging="linear"):
+    """Relative error of the pressure 1 mm above and 1 mm below the top of the Darcy column's
+    block against rho g (water above it), sampled every step after 0.1 s."""
+    from ispher.simulation import Simulation
+
+    data = darcy_column(d0=d0, end=end, averaging=averaging)
+    data["probes"] = [{"name": "above", "type": "fluid_pressure", "position": [0.05, 1.901]},
+                      {"name": "below", "type": "fluid_pressure", "position": [0.05, 1.899]}]
+    rows = []
+
+    def sample(sim, _r):
+        if sim.t > 0.1:
+            P = sim.particles
+            top = P.x[:P.n_fluid, 1].max() + 0.5 * d0
+            rows.append([pr.sample(P) for pr in sim.scene.probes] + [1000.0 * G * (top - 1.9)])
+
+    sim = Simulation(case_from_dict(data, source="<column>"), progress=False)
+    assert sim.run(on_step=[sample]).status == "ok"
+    r = np.asarray(rows)
+    return r[:, 0] / r[:, 2] - 1.0, r[:, 1] / r[:, 2] - 1.0
+
+
+def test_darcy_column_pressure_is_continuous_across_the_interface(monkeypatch):
+    """In the steady flow from clear water into the block, P is continuous and its gradient
+    kinks (-rho g above, +0.3 rho g in the block). With the kink carried across
+    (INTERFACE_GRADIENT = "jump") both sides of the interface read the hydrostatic pressure of
+    the water above: measured mean error -1.7 % above and +0.2 % below (rms 1.4 %). The
+    default smears the kink and reads +8.5 % below (docs/porous.md, "Pressure gradient at the
+    interface", says why it is still the default)."""
+    from ispher.step import ISPHStep
+
+    _, below = column_interface_pressure()
+    assert below.mean() > 0.06, below.mean()
+    monkeypatch.setattr(ISPHStep, "INTERFACE_GRADIENT", "jump")
+    above, below = column_interface_pressure()
+    assert abs(above.mean()) < 0.03 and abs(below.mean()) < 0.03, (above.mean(), below.mean())
+    assert np.sqrt(np.mean(below ** 2)) < 0.03
+
+
 @pytest.mark.parametrize("name", ["porous_bed", "submerged_breakwater", "porous_dam_break_liu"])
 def test_porous_cases_run_a_few_steps(name):
     """A few steps of each porous case: no failure, no crossing, no particle shot off (the

@@ -351,12 +351,29 @@ def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
     return sh, gs, count
 
 
+@jit
+def interface_jump(a, b, medium, rel, drag_force):
+    """What to add to fluid particle b's pressure to carry it onto fluid particle a's side of a
+    porous interface (0 in the same medium): ``rel_b . K_b`` for a in clear water and b in a
+    bed, ``-rel_b . K_a`` for a in a bed and b in clear water (``rel``, ``drag_force`` = K:
+    :meth:`ispher.porous.media.PorousMedia.pressure_jump`; the kink is explained in
+    :func:`renormalised_pressure_gradient`)."""
+    if medium[a] == medium[b]:
+        return 0.0
+    if medium[a] < 0:
+        return rel[b, 0] * drag_force[b, 0] + rel[b, 1] * drag_force[b, 1]
+    if medium[b] < 0:
+        return -(rel[b, 0] * drag_force[a, 0] + rel[b, 1] * drag_force[a, 1])
+    return 0.0
+
+
 #: smallest eigenvalue of the gradient-correction moment matrix, as a fraction of the largest
 MIN_EIGEN_RATIO = 0.1
 
 
 @jit_parallel
-def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, indices, h, norm, t_ghost, r_ghost):
+def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, indices, h, norm, t_ghost, r_ghost,
+                                   medium, rel, drag_force):
     """Kernel-gradient-corrected difference gradient (Bonet & Lok 1999) with free-surface ghosts.
 
     ``(grad P)_a = L_a [sum_b V_b (P_b - P_a) grad_a W_ab + P_a r_ghost[a]]`` with
@@ -370,9 +387,21 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
     An ill-conditioned moment matrix (spray: a one-sided or nearly collinear support) has
     its small eigenvalue lifted to ``MIN_EIGEN_RATIO`` of the large one, so the correction
     amplifies by at most 1/MIN_EIGEN_RATIO (before: any det > 1e-3 tr^2 passed, and a
-    droplet landing on the bulk was measured leaving at 22 m/s). Returns ``grad P / rho0``.
+    droplet landing on the bulk was measured leaving at 22 m/s).
+
+    Across a porous interface (``medium``: each fluid particle's zone, -1 in clear water; empty:
+    none) the normal gradient of P jumps by the bed's drag force density ``drag_force`` =
+    rho0 D u / n (thesis 6.4 on both sides), and a plain sum smears that kink over 2h (a Darcy
+    column then reads 10 % too high just under the interface, docs/porous.md). A fluid
+    neighbour b in the other medium counts with its pressure carried onto a's side of the kink
+    (the ghost-fluid treatment of a jump in the normal derivative, Liu, Fedkiw & Kang 2000): ``P_b + rel_b . K_b``
+    for a in clear water, ``P_b - rel_b . K_a`` for a in the bed, ``rel_b`` = b's offset from
+    the nearest interface point. Both are still neighbours, so the particles keep each
+    other apart across the interface (leaving them out makes a one-sided gradient that is
+    unstable at alpha = 1). Walls and dummies count as they are. Returns ``grad P / rho0``.
     """
     g = np.zeros((n_fluid, 2))
+    porous = medium.shape[0] != 0
     for a in prange(n_fluid):
         gx = 0.0
         gy = 0.0
@@ -383,13 +412,16 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
             b = indices[k]
             if skip[b]:
                 continue
+            pb = p[b]
+            if porous and b < n_fluid:
+                pb += interface_jump(a, b, medium, rel, drag_force)
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
             r = np.sqrt(dx * dx + dy * dy)
             if r <= 0.0 or r >= 2.0 * h:
                 continue
             f = volume[b] * dwdr_cubic(r, h, norm) / r  # V_b grad_a W_ab = f r_ab
-            c = f * (p[b] - p[a])
+            c = f * (pb - p[a])
             gx += c * dx
             gy += c * dy
             txx -= f * dx * dx  # V_b grad_a W_ab (r_b - r_a)^T = -f r_ab r_ab^T

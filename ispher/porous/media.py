@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from .interface import LINEAR, SHEPARD
-from .zones import distance_to_segments, interface_segments, zone_index
+from .zones import distance_to_segments, interface_segments, nearest_points_on_segments, zone_index
 
 
 class PorousMedia:
@@ -44,6 +44,7 @@ class PorousMedia:
         self.seg_a = np.concatenate([s[0] for s in segs])
         self.seg_b = np.concatenate([s[1] for s in segs])
         self._fixed_zone = None  # zone index of the boundary particles (they do not move)
+        self._zone = None  # zone index of every centre at the last state()
 
     def zone_index(self, x: np.ndarray, *, on_edge: float = 0.0) -> np.ndarray:
         """Index of the zone holding each point, -1 outside all. ``on_edge > 0`` also counts the
@@ -59,6 +60,7 @@ class PorousMedia:
         if self._fixed_zone is None:
             self._fixed_zone = self.zone_index(x[n_fluid:n_centre], on_edge=1e-6 * self.spacing)
         zone = np.concatenate([self.zone_index(x[:n_fluid]), self._fixed_zone])
+        self._zone = zone
         inside = zone >= 0
         zi = zone[inside]
         n = np.ones(n_centre)
@@ -72,6 +74,26 @@ class PorousMedia:
         c = n.copy()
         c[:n_fluid] = n[:n_fluid] / (1.0 + dt * drag)
         return n, drag, c
+
+    def pressure_jump(self, x, u, drag, porosity, n_fluid: int, reach: float, rho0: float):
+        """What the pressure gradient of the step needs to carry P across an interface (its
+        ``jump`` form): ``medium`` (n_fluid), each fluid particle's zone as :meth:`state` last
+        found it (-1 in clear water), ``rel`` (n_fluid, 2), each one's offset from the nearest
+        interface point (0 beyond ``reach``), and ``K`` (n_fluid, 2) = rho0 D u / n, the drag
+        force density of the porous ones (0 in clear water). P is continuous across the
+        interface and its normal gradient jumps by -K going into the bed: the momentum of
+        thesis 6.4 on both sides, with the same velocity and acceleration at the interface
+        (the (1/n - 1) rho a_n part of the jump is left out: under a long wave the vertical
+        acceleration is small). So P_b + rel_b . K_b is a bed particle's pressure continued
+        along the clear water's gradient, and P_b - rel_b . K_a a clear one's along the bed's
+        (``ispher.engine.operators.renormalised_pressure_gradient``)."""
+        rel = np.zeros((n_fluid, 2))
+        if len(self.seg_a):
+            foot, d = nearest_points_on_segments(x[:n_fluid], self.seg_a, self.seg_b)
+            near = d < reach
+            rel[near] = x[:n_fluid][near] - foot[near]
+        K = (rho0 * drag / porosity[:n_fluid])[:, None] * u[:n_fluid]
+        return self._zone[:n_fluid], rel, K
 
     def interface_zone(self, x: np.ndarray, n_centre: int) -> np.ndarray:
         """Centres within half the interface width of a porous-fluid interface line (thesis 6.4)."""

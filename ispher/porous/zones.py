@@ -25,17 +25,26 @@ def points_in_polygon(x: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     return inside
 
 
-def distance_to_segments(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Distance of each row of ``x`` (n, 2) to the nearest of the segments a[k]-b[k] (inf: none)."""
+def nearest_points_on_segments(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The nearest point of the segments a[k]-b[k] to each row of ``x`` (n, 2), and its distance."""
     x = np.asarray(x, float)
     best = np.full(len(x), np.inf)
+    foot = np.zeros_like(x)
     for p, q in zip(a, b):
         d = q - p
         L2 = float(d @ d)
         t = np.clip(((x - p) @ d) / L2, 0.0, 1.0) if L2 > 0.0 else np.zeros(len(x))
-        foot = p + t[:, None] * d
-        np.minimum(best, np.hypot(x[:, 0] - foot[:, 0], x[:, 1] - foot[:, 1]), out=best)
-    return best
+        f = p + t[:, None] * d
+        dist = np.hypot(x[:, 0] - f[:, 0], x[:, 1] - f[:, 1])
+        closer = dist < best
+        best[closer] = dist[closer]
+        foot[closer] = f[closer]
+    return foot, best
+
+
+def distance_to_segments(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of each row of ``x`` (n, 2) to the nearest of the segments a[k]-b[k] (inf: none)."""
+    return nearest_points_on_segments(x, a, b)[1]
 
 
 def zone_index(x: np.ndarray, polygons, *, on_edge: float = 0.0) -> np.ndarray:
