@@ -392,11 +392,11 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
     Across a porous interface (``medium``: each fluid particle's zone, -1 in clear water; empty:
     none) the normal gradient of P jumps by the bed's drag force density ``drag_force`` =
     rho0 D u / n (thesis 6.4 on both sides), and a plain sum smears that kink over 2h (a Darcy
-    column then reads 10 % too high just under the interface, docs/porous.md). A fluid
-    neighbour b in the other medium counts with its pressure carried onto a's side of the kink
-    (the ghost-fluid treatment of a jump in the normal derivative, Liu, Fedkiw & Kang 2000): ``P_b + rel_b . K_b``
-    for a in clear water, ``P_b - rel_b . K_a`` for a in the bed, ``rel_b`` = b's offset from
-    the nearest interface point. Both are still neighbours, so the particles keep each
+    column then reads 8.5 % too high just under the interface, docs/porous.md). Given
+    ``medium``, a fluid neighbour b in the other medium counts with its pressure carried onto
+    a's side of the kink (the ghost-fluid treatment of a jump in the normal derivative, Liu,
+    Fedkiw & Kang 2000): ``P_b + rel_b . K_b`` for a in clear water, ``P_b - rel_b . K_a`` for a
+    in the bed, ``rel_b`` = b's offset from the nearest interface point. Both are still neighbours, so the particles keep each
     other apart across the interface (leaving them out makes a one-sided gradient that is
     unstable at alpha = 1). Walls and dummies count as they are. Returns ``grad P / rho0``.
     """
