@@ -242,8 +242,9 @@ class ISPHStep:
     #: pressure gradient of a particle near a porous-fluid interface: "across" (the plain pressures of
     #: every neighbour: the kink of P there is smeared over 2h) or "jump" (a neighbour across the
     #: interface counts with its pressure carried over the kink that the bed's drag makes,
-    #: ``ispher.porous.media.PorousMedia.pressure_jump``: right in a Darcy column, worse pressure pairs
-    #: under a solitary wave; docs/porous.md, "Pressure gradient at the interface")
+    #: ``ispher.porous.media.PorousMedia.pressure_jump``: right in a Darcy column, a closer pressure pair
+    #: across the breakwater's face, worse pairs under a solitary wave over a bed; docs/porous.md,
+    #: "Pressure gradient at the interface")
     INTERFACE_GRADIENT = "across"
 
     def __init__(self, case, particles, scene):
