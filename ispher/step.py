@@ -284,7 +284,8 @@ class ISPHStep:
                                      ("SHIFT_NEAR", self.SHIFT_NEAR, ("surface_tangential", "off")),
                                      ("SHIFT_VELOCITY_NEAR", self.SHIFT_VELOCITY_NEAR,
                                       ("near_tangential", "surface_tangential", "off")),
-                                     ("SHIFT_VELOCITY_SCALE", self.SHIFT_VELOCITY_SCALE, ("speed", "strain"))):
+                                     ("SHIFT_VELOCITY_SCALE", self.SHIFT_VELOCITY_SCALE, ("speed", "strain")),
+                                     ("INTERFACE_GRADIENT", self.INTERFACE_GRADIENT, ("across", "jump"))):
             if value not in allowed:
                 raise ValueError(f"ISPHStep.{name} = {value!r}: expected one of {allowed}")
         if self.FREE_SURFACE == "ghost" and self.GRADIENT != "renormalised":

@@ -396,9 +396,10 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
     ``medium``, a fluid neighbour b in the other medium counts with its pressure carried onto
     a's side of the kink (the ghost-fluid treatment of a jump in the normal derivative, Liu,
     Fedkiw & Kang 2000): ``P_b + rel_b . K_b`` for a in clear water, ``P_b - rel_b . K_a`` for a
-    in the bed, ``rel_b`` = b's offset from the nearest interface point. Both are still neighbours, so the particles keep each
-    other apart across the interface (leaving them out makes a one-sided gradient that is
-    unstable at alpha = 1). Walls and dummies count as they are. Returns ``grad P / rho0``.
+    in the bed, ``rel_b`` = b's offset from the nearest interface point. Both are still
+    neighbours, so the particles keep each other apart across the interface (leaving them out
+    makes a one-sided gradient that is unstable at alpha = 1). Walls and dummies count as they
+    are. Returns ``grad P / rho0``.
     """
     g = np.zeros((n_fluid, 2))
     porous = medium.shape[0] != 0
