@@ -56,7 +56,8 @@ class PorousMedia:
         coefficient ``c = n / (1 + dt D)`` (length n_centre; walls: their porosity) at ``x``, ``u``.
 
         Fluid particles take the porosity of where they are now; wall particles on a zone's
-        outline count as inside it (a floor under a porous bed is porous to the PPE)."""
+        outline (within 1e-6 D0) count as inside it; the builder places walls half a spacing behind
+        the wall line, so in the shipped cases none is (docs/porous.md, "The discrete step")."""
         if self._fixed_zone is None:
             self._fixed_zone = self.zone_index(x[n_fluid:n_centre], on_edge=1e-6 * self.spacing)
         zone = np.concatenate([self.zone_index(x[:n_fluid]), self._fixed_zone])
