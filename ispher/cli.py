@@ -50,7 +50,8 @@ _set_option = click.option("--set", "overrides", multiple=True, metavar="KEY=VAL
               help="Output directory (default: out/<case file stem>).")
 @_set_option
 @click.option("--checkpoint-every", type=click.FloatRange(min=0.0, min_open=True), default=None, metavar="SECONDS",
-              help="Write DIR/checkpoint.npz every SECONDS of simulated time (atomically).")
+              help="Write DIR/checkpoint.npz every SECONDS of simulated time (atomically); a resumed run "
+                   "keeps the interval of the run it continues unless given again.")
 @click.option("--resume", "resume_dir", type=click.Path(file_okay=False, exists=True, path_type=Path), default=None,
               help="Continue the run in this output directory from its checkpoint (uses its case.yaml).")
 @click.option("--quiet", is_flag=True, help="No progress line.")
@@ -82,6 +83,8 @@ def run(case_file, out_dir, overrides, checkpoint_every, resume_dir, quiet):
     P = sim.particles
     if not quiet:
         start = f"resuming at t = {sim.t:.4f} s; " if sim.resumed_from is not None else ""
+        if sim.resumed_from is not None and sim.checkpoint_every:
+            start += f"checkpoint every {sim.checkpoint_every:g} s; "
         click.echo(f"ispher {__version__}: {case.name}: {start}{P.n_fluid} fluid, {P.n_wall} wall, "
                    f"{P.n - P.n_centre} dummy particles; alpha = {case.ppe.alpha}"
                    + ("" if case.ppe.alpha_source == "ppe.alpha" else f" ({case.ppe.alpha_source})")

@@ -145,7 +145,8 @@ class Simulation:
         from .checkpoint import save_checkpoint
 
         save_checkpoint(self.out_dir / CHECKPOINT_NAME, particles=self.particles,
-                        clock={"t": self.t, "dt": self.dt, "n_steps": self.n_steps, "next_output": self.next_output},
+                        clock={"t": self.t, "dt": self.dt, "n_steps": self.n_steps, "next_output": self.next_output,
+                               "checkpoint_every": self.checkpoint_every or 0.0},
                         stepper_state={"crossed": self.stepper.crossed, "volume0": self.stepper.volume0,
                                        "wall_contacts": self.stepper.wall_contacts,
                                        **self.stepper.resume_state()},
@@ -169,6 +170,9 @@ class Simulation:
         c = ck["clock"]
         self.t, self.dt, self.n_steps = float(c["t"]), float(c["dt"]), int(c["n_steps"])
         self.next_output = float(c["next_output"])
+        if not self.checkpoint_every and float(c.get("checkpoint_every", 0.0)) > 0.0:
+            # a resumed run keeps checkpointing as the interrupted one did (--checkpoint-every overrides)
+            self.checkpoint_every = float(c["checkpoint_every"])
         self.stepper.crossed[...] = ck["stepper"]["crossed"]
         self.stepper.volume0[...] = ck["stepper"]["volume0"]
         self.stepper.wall_contacts = int(ck["stepper"].get("wall_contacts", 0))

@@ -53,6 +53,29 @@ def test_resumed_run_equals_uninterrupted_run(tmp_path):
                               ET.parse(tmp_path / "full" / "particles.xdmf").getroot().iter("Time")])
 
 
+def test_a_resumed_run_keeps_checkpointing_at_the_interrupted_runs_interval(tmp_path):
+    """Resuming without --checkpoint-every again keeps the interval the checkpoint was written with,
+    so a long run resumed once still leaves recent checkpoints; a new interval overrides it."""
+    out = tmp_path / "run"
+
+    def stop_midway(sim, _):
+        if sim.t >= 0.025:
+            sim._stop_requested = True
+
+    first = Simulation(_case(0.08), out_dir=out, progress=False, checkpoint_every=0.02)
+    assert first.run(on_step=[stop_midway]).status == "failed"
+    assert float(np.load(out / "checkpoint.npz")["clock.t"]) < 0.03
+    again = Simulation(_case(0.08), out_dir=out, progress=False, resume=True)
+    assert again.checkpoint_every == 0.02
+    assert again.run().status == "ok"
+    ck = np.load(out / "checkpoint.npz")
+    assert float(ck["clock.t"]) >= 0.06 - 1e-9  # written on the way (0.04, 0.06), not left at 0.025
+    assert float(ck["clock.checkpoint_every"]) == 0.02
+    overridden = Simulation(_case(0.1), out_dir=out, progress=False, resume=True, checkpoint_every=0.005)
+    assert overridden.checkpoint_every == 0.005
+    assert overridden.t < overridden.next_checkpoint <= overridden.t + 0.005 + 1e-12
+
+
 def _column(end):
     """A water column collapsing in the tank: particles move, the neighbour list is rebuilt."""
     data = tank_case(d0=0.04, end=end, time={"end": end, "cfl": 0.3},
