@@ -139,6 +139,7 @@ def bed(args):
         control = {round(d, 6): c for d, c in c_rows}
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
+    pair_plot = None  # the first run's pairs against time (thesis fig. 6.4)
     for folder, label in runs:
         r = load_run(folder)
         s, pr = r["summary"], r["probes"]
@@ -171,6 +172,18 @@ def bed(args):
             peak = max(np.nanmax(a), np.nanmax(b))
             print(f"| {x} | {np.nanmax(a):.0f} / {np.nanmax(b):.0f} | {abs(np.nanmax(a) - np.nanmax(b)) / peak:.1%} | "
                   f"{np.nanmax(np.abs(a - b)) / peak:.1%} |")
+            if pair_plot is None:
+                pair_plot = plt.subplots(len(pairs), 1, figsize=(8, 2.6 * len(pairs)), squeeze=False)
+            pax = pair_plot[1][pairs.index(x), 0]
+            t = pr["t"][late]
+            pax.plot(t, a, lw=0.8, label=f"x = {x} m, y = +1 mm (clear water)")
+            pax.plot(t, b, lw=0.8, label=f"x = {x} m, y = -1 mm (bed)")
+            pax.plot(t, a - b, lw=0.8, color="k", label="above - below")
+            pax.set_ylabel("dynamic P (Pa)")
+    if pair_plot is not None:
+        save_figure(pair_plot[0], pair_plot[1][:, 0], args.fig_dir or out, "porous_bed_pressure_pairs.png",
+                    title=f"pressure pairs 1 mm either side of the interface ({runs[0][1]}, "
+                    f"D0 = {case.particles.spacing:g} m)", xlabel="t (s)")
     print("\n(Packwood & Peregrine at 36 m: 0.694 by the formula, its thin-bed long-wave limit; with the "
           f"bed's and the water's finite depths (ispher.porous.wave_damping): "
           f"{solitary_attenuation(36.0, hi=hi, h0=h0, hp=h_p, conductivity=kh):.3f}; the thesis SPH: 0.672)")
