@@ -172,6 +172,8 @@ def bed(args):
             peak = max(np.nanmax(a), np.nanmax(b))
             print(f"| {x} | {np.nanmax(a):.0f} / {np.nanmax(b):.0f} | {abs(np.nanmax(a) - np.nanmax(b)) / peak:.1%} | "
                   f"{np.nanmax(np.abs(a - b)) / peak:.1%} |")
+            if folder != runs[0][0]:
+                continue
             if pair_plot is None:
                 pair_plot = plt.subplots(len(pairs), 1, figsize=(8, 2.6 * len(pairs)), squeeze=False)
             pax = pair_plot[1][pairs.index(x), 0]
