@@ -411,7 +411,16 @@ class ISPHStep:
         if coef is not None:
             sf["extra_diag"] *= coef  # the ghost terms of row a belong to div(c grad P): c_a
         skip = sf["skip"]
-        if skip.any():
+        div_g = None
+        if self.WELL_BALANCED:
+            # with gravity's share of u* (for the hydrostatic balance, below) in the same pass
+            u_g = np.zeros((n, 2))
+            u_g[:nf] = self.g if coef is None else coef[:nf, None] * self.g
+            div_u_wet, div_g = ops.velocity_divergence_wet_pair(x_star, u_star, u_g, rho_star, P.mass, skip, nc,
+                                                                offsets, indices, h, norm)
+            if skip.any():
+                div_u = div_u_wet
+        elif skip.any():
             div_u = ops.velocity_divergence_wet(x_star, u_star, rho_star, P.mass, skip, nc, offsets, indices, h, norm)
         t0 = self.timer.add("operators", t0)
 
@@ -420,15 +429,15 @@ class ISPHStep:
         s_rho = (rho0 - rho_star) / (rho0 * dt * dt)
         if self.WELL_BALANCED:
             # gravity's share of each source term replaced by the discrete hydrostatic balance
-            bal_div, hyd, off = self._balance(x_star, rho_star, offsets, indices, sf, coef)
+            bal_div, hyd, off = self._balance(x_star, div_g, offsets, indices, sf, coef)
             s_div -= bal_div
             if self.alpha > 0.0:
                 # rho* includes the free fall g dt^2 of this step
-                x_fall = x.copy()
-                x_fall[:nf] += u[:nf] * dt
-                rho_now = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
+                x_now = x.copy()
+                x_now[:nf] += u[:nf] * dt
+                x_fall = x_now.copy()
                 x_fall[:nf] += (self.g if coef is None else coef[:nf, None] * self.g) * dt * dt
-                rho_fall = ops.summation_density(x_fall, P.mass, nc, offsets, indices, h, norm)
+                rho_now, rho_fall = ops.summation_density_pair(x_now, x_fall, P.mass, nc, offsets, indices, h, norm)
                 fall = (rho_now - rho_fall) / (rho0 * dt * dt)
                 fall[off] = 0.0
                 s_rho -= fall - hyd
@@ -636,7 +645,7 @@ class ISPHStep:
         out["d"] = d
         return out
 
-    def _balance(self, x, rho_star, offsets, indices, sf, coef=None):
+    def _balance(self, x, div_g, offsets, indices, sf, coef=None):
         """Hydrostatic balance of the PPE source, per centre (1/s^2).
 
         At rest ``u* = g dt`` and the source is the divergence ``D(g)`` of the wall jump; the
@@ -650,15 +659,13 @@ class ISPHStep:
         and under a Dirichlet surface the truncated rows, where no consistent balance exists).
         In porous zones (``coef``, c = n / (1 + dt D)) gravity's share of u* is ``c g dt`` and the
         operator is ``div(c grad P)``: both carry c, and hydrostatic pressure stays the solution.
+        ``div_g`` is ``D(g)``, the wet velocity divergence of gravity's share of u* (computed in the
+        same pass as u*'s own, :func:`~ispher.engine.operators.velocity_divergence_wet_pair`).
         """
-        P = self.P
-        nf, nc = P.n_fluid, P.n_centre
+        nc = self.P.n_centre
         pg = self.rho0 * (x[:nc] @ self.g)
         lap = pair_laplacian(x, pg, self.volume0, sf["skip"], nc, offsets, indices, self.h, self.norm,
                              self.eta2, self.rho0, coef)
-        ug = np.zeros((P.n, 2))
-        ug[:nf] = self.g if coef is None else coef[:nf, None] * self.g
-        dg = ops.velocity_divergence_wet(x, ug, rho_star, P.mass, sf["skip"], nc, offsets, indices, self.h, self.norm)
         off = sf["dirichlet"] | sf["skip"][:nc]
         if self.FREE_SURFACE == "ghost":
             # ghosts: hydrostatic pressure at depth d under the surface, P_h = rho0 (-g . n) d
@@ -666,7 +673,7 @@ class ISPHStep:
         else:
             off = off | sf["near"]  # truncated rows under a Dirichlet surface: no consistent balance
         hyd = -lap / self.volume0[:nc]
-        bal = dg - hyd
+        bal = div_g - hyd
         bal[off] = 0.0
         hyd[off] = 0.0
         return bal, hyd, off

@@ -33,6 +33,29 @@ def summation_density(x, mass, n_centre, offsets, indices, h, norm):
 
 
 @jit_parallel
+def summation_density_pair(x1, x2, mass, n_centre, offsets, indices, h, norm):
+    """:func:`summation_density` at two arrangements ``x1``, ``x2`` of the same particles in one pass over
+    the neighbour list (valid for both); each result equals a separate call's bit for bit."""
+    rho1 = np.empty(n_centre)
+    rho2 = np.empty(n_centre)
+    w0 = w_cubic(0.0, h, norm)
+    for a in prange(n_centre):
+        s1 = mass[a] * w0
+        s2 = mass[a] * w0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            dx = x1[a, 0] - x1[b, 0]
+            dy = x1[a, 1] - x1[b, 1]
+            s1 += mass[b] * w_cubic(np.sqrt(dx * dx + dy * dy), h, norm)
+            dx = x2[a, 0] - x2[b, 0]
+            dy = x2[a, 1] - x2[b, 1]
+            s2 += mass[b] * w_cubic(np.sqrt(dx * dx + dy * dy), h, norm)
+        rho1[a] = s1
+        rho2[a] = s2
+    return rho1, rho2
+
+
+@jit_parallel
 def velocity_and_position_divergence(x, u, rho, mass, volume, n_centre, offsets, indices, h, norm):
     """Velocity divergence and position divergence of every centre.
 
@@ -254,6 +277,32 @@ def velocity_divergence_wet(x, u, rho, mass, skip, n_centre, offsets, indices, h
             su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
         div_u[a] = su / rho[a]
     return div_u
+
+
+@jit_parallel
+def velocity_divergence_wet_pair(x, u, v, rho, mass, skip, n_centre, offsets, indices, h, norm):
+    """:func:`velocity_divergence_wet` of two velocity fields ``u``, ``v`` in one pass; each result equals a
+    separate call's bit for bit."""
+    div_u = np.empty(n_centre)
+    div_v = np.empty(n_centre)
+    for a in prange(n_centre):
+        su = 0.0
+        sv = 0.0
+        for k in range(offsets[a], offsets[a + 1]):
+            b = indices[k]
+            if skip[b]:
+                continue
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r = np.sqrt(dx * dx + dy * dy)
+            if r <= 0.0:
+                continue
+            f = dwdr_cubic(r, h, norm) / r
+            su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
+            sv += mass[b] * ((v[b, 0] - v[a, 0]) * dx + (v[b, 1] - v[a, 1]) * dy) * f
+        div_u[a] = su / rho[a]
+        div_v[a] = sv / rho[a]
+    return div_u, div_v
 
 
 @jit_parallel

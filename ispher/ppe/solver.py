@@ -3,7 +3,10 @@
 Plain linear algebra, no particles: ``solve_ppe(A, b, x0, ...) -> PPEResult``.
 The matrix is symmetric positive definite (see :mod:`ispher.ppe.assembly`), so CG
 applies; the algebraic multigrid V-cycle (Ruge-Stuben by default, smoothed
-aggregation as an option) is a symmetric preconditioner. The residual reported is
+aggregation as an option) is a symmetric preconditioner. pyamg builds the hierarchy;
+the CG and its V-cycle run compiled, on both cores (:mod:`ispher.ppe.multigrid`;
+``COMPILED_CYCLE = False`` runs pyamg's cycle under scipy's ``cg`` instead, the same
+preconditioner but for the hybrid Gauss-Seidel sweep). The residual reported is
 the true relative residual ``|b - A p| / |b|`` recomputed after the solve, never the
 recurrence estimate. A solve that misses the tolerance returns ``converged=False``;
 the caller decides (the run stops by default).
@@ -16,6 +19,11 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+
+from .multigrid import CompiledVCycle
+
+#: run CG and the V-cycle compiled (ispher.ppe.multigrid) rather than pyamg's cycle under scipy's cg
+COMPILED_CYCLE = True
 
 
 class PPENotConverged(RuntimeError):
@@ -45,16 +53,31 @@ def build_hierarchy(A, kind: str):
     raise ValueError(f"unknown preconditioner {kind!r}")
 
 
+class Preconditioner:
+    """A multigrid hierarchy ready to precondition CG: compiled, or as pyamg's linear operator."""
+
+    def __init__(self, ml):
+        self.ml = ml
+        self.compiled = CompiledVCycle(ml) if ml is not None and COMPILED_CYCLE else None
+        self.operator = ml.aspreconditioner(cycle="V") if ml is not None and self.compiled is None else None
+
+
 def pcg(A, b, x0, M, tol, max_iter):
-    """Preconditioned CG; returns ``(p, iterations, true relative residual, converged)``."""
+    """Preconditioned CG (``M``: a :class:`Preconditioner` or None); returns ``(p, iterations,
+    true relative residual, converged)``."""
     bnorm = float(np.linalg.norm(b))
+    if M is not None and M.compiled is not None:
+        p, iters, ok = M.compiled.solve(A, b, x0, tol, max_iter)
+        residual = float(np.linalg.norm(b - A @ p)) / bnorm
+        return p, iters, residual, bool(ok and np.isfinite(residual) and residual <= 10.0 * tol)
     iters = 0
 
     def count(_):
         nonlocal iters
         iters += 1
 
-    p, info = spla.cg(A, b, x0=x0, rtol=tol, atol=0.0, maxiter=max_iter, M=M, callback=count)
+    p, info = spla.cg(A, b, x0=x0, rtol=tol, atol=0.0, maxiter=max_iter, M=None if M is None else M.operator,
+                      callback=count)
     residual = float(np.linalg.norm(b - A @ p)) / bnorm
     converged = bool(info == 0 and np.isfinite(residual) and residual <= 10.0 * tol)
     return p, iters, residual, converged
@@ -67,7 +90,7 @@ def solve_ppe(A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray | None = None, *, 
         return PPEResult(np.zeros(A.shape[0]), 0, 0.0, True, 0.0, 0.0)
     t0 = time.perf_counter()
     ml = build_hierarchy(A, preconditioner)
-    M = ml.aspreconditioner(cycle="V") if ml is not None else None
+    M = Preconditioner(ml) if ml is not None else None
     t1 = time.perf_counter()
     p, iters, residual, converged = pcg(A, b, x0, M, tol, max_iter)
     return PPEResult(p, iters, residual, converged, t1 - t0, time.perf_counter() - t1)
@@ -139,7 +162,7 @@ class PPESolver:
 
     def _setup(self, A):
         self._ml = build_hierarchy(A, self.preconditioner)
-        self._M = self._ml.aspreconditioner(cycle="V")
+        self._M = Preconditioner(self._ml)
         self._A_setup = A  # kept for checkpoints: the hierarchy is rebuilt from it on resume
         self._age = 0
         self.setups += 1
