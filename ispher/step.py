@@ -88,7 +88,7 @@ from .engine.turbulence import corrected_kernel_factors, sps_acceleration, strai
 from .guards import SimulationFailed, StateGuard
 from .porous.interface import interface_average
 from .porous.media import runtime_porous
-from .ppe.assembly import assemble_ppe_matrix, pair_laplacian, pin_rows, unanchored_rows
+from .ppe.assembly import assemble_ppe_matrix, pin_rows, unanchored_rows
 from .particles import REMOVED
 from .ppe.solver import PPESolver
 from .waves import runtime_waves
@@ -161,6 +161,14 @@ def half_plane_tables(h, norm, eta2, rho0, n=1600):
             "a1": beyond((K * Y).sum(axis=0) * area),
             "b": beyond((Wr * Y * Y).sum(axis=0) * area),
             "bt": beyond((Wr * X * X).sum(axis=0) * area)}
+
+
+def _largest_displacement(x, x_ref) -> float:
+    """The largest distance between a particle's position in ``x`` and in ``x_ref`` (0 for none)."""
+    if not len(x):
+        return 0.0
+    d = x - x_ref
+    return float(np.sqrt(np.max(np.einsum("ij,ij->i", d, d))))
 
 
 #: the arguments of the pressure gradient for "no porous interface" (see ``ISPHStep._gradient``)
@@ -315,10 +323,10 @@ class ISPHStep:
         t0 = time.perf_counter()
         nf = self.P.n_fluid
         if self._nlist is not None:
-            disp = np.max(np.abs(x[:nf] - self._x_ref[:nf])) * np.sqrt(2.0) if nf else 0.0
+            disp = _largest_displacement(x[:nf], self._x_ref[:nf])
             if self.waves is not None and self.waves.moving.size:  # a moving wall
                 mv = self.waves.moving
-                disp = max(disp, float(np.max(np.abs(x[mv] - self._x_ref[mv]))) * np.sqrt(2.0))
+                disp = max(disp, _largest_displacement(x[mv], self._x_ref[mv]))
             if disp <= 0.5 * self.skin:
                 return self._nlist
         self._nlist = build_neighbour_list(x, self.P.n_centre, self.cutoff)
@@ -425,11 +433,15 @@ class ISPHStep:
         t0 = self.timer.add("operators", t0)
 
         # 3. PPE: M p = -V source on the fluid and wet wall particles that are not Dirichlet
+        dirichlet = sf["dirichlet"].copy()
+        # the matrix does not depend on the source; its pass also gives the hydrostatic field's Laplacian
+        p_hyd = rho0 * (x_star[:nc] @ self.g) if self.WELL_BALANCED else None
+        active, system = self._assemble(x_star, dirichlet, sf, offsets, indices, coef, p_hyd)
         s_div = div_u / dt
         s_rho = (rho0 - rho_star) / (rho0 * dt * dt)
         if self.WELL_BALANCED:
             # gravity's share of each source term replaced by the discrete hydrostatic balance
-            bal_div, hyd, off = self._balance(x_star, div_g, offsets, indices, sf, coef)
+            bal_div, hyd, off = self._balance(system[4], div_g, sf)
             s_div -= bal_div
             if self.alpha > 0.0:
                 # rho* includes the free fall g dt^2 of this step
@@ -448,18 +460,12 @@ class ISPHStep:
             else:
                 np.minimum(s_rho, 0.0, out=s_rho)
         source = self.alpha * s_rho + (1.0 - self.alpha) * s_div
-        dirichlet = sf["dirichlet"].copy()
         passes = self.SURFACE_CLAMP_PASSES if self.FREE_SURFACE == "ghost" else 0
         for attempt in range(passes + 1):
-            # one row per centre (a fixed layout, so the multigrid hierarchy can be reused);
-            # Dirichlet and dry rows are identity rows with a zero right-hand side
-            active = ~dirichlet & ~skip[:nc]
-            row_of = np.where(active, np.arange(nc), -1)
+            if attempt > 0:
+                active, system = self._assemble(x_star, dirichlet, sf, offsets, indices, coef)
+            indptr, cols, vals, anchor = system[:4]
             rhs = np.where(active, -self.volume0[:nc] * source, 0.0)
-            indptr, cols, vals, anchor = assemble_ppe_matrix(
-                x=x_star, volume=self.volume0, n_centre=nc, offsets=offsets, indices=indices, row_of=row_of,
-                h=h, norm=norm, eta2=self.eta2, rho0=rho0, extra_diag=sf["extra_diag"], skip=skip, full=True,
-                coef=coef)
             pinned = unanchored_rows(indptr, cols, anchor)
             if pinned.size:
                 pin_rows(indptr, cols, vals, rhs, pinned)
@@ -604,7 +610,7 @@ class ISPHStep:
                "r_ghost": np.zeros((nf, 2))}
         if self.FREE_SURFACE == "ghost":
             # dry boundary particles (air): under half of their fluid side holds fluid and no fluid is close
-            s_f, s_b = ops.fluid_boundary_sums(x, self.volume0, nf, nc, offsets, indices, h, norm)
+            s_f, s_b = ops.fluid_boundary_sums(x, self.volume0, nf, nc, offsets, indices, h, norm, nf)  # walls only
             fluid = np.zeros(nc, np.bool_)
             fluid[:nf] = True
             touch = ops.near_flagged(x, fluid, nf, nc, offsets, indices, 1.2 * self.scene.spacing)
@@ -645,7 +651,21 @@ class ISPHStep:
         out["d"] = d
         return out
 
-    def _balance(self, x, div_g, offsets, indices, sf, coef=None):
+    def _assemble(self, x, dirichlet, sf, offsets, indices, coef, laplacian_of=None):
+        """The PPE matrix at ``x``, one row per centre (a fixed layout, so the multigrid hierarchy can be
+        reused): Dirichlet and dry rows are identity rows (with a zero right-hand side). Returns the
+        unknowns' mask and :func:`~ispher.ppe.assembly.assemble_ppe_matrix`'s arrays (with the pair
+        Laplacian of ``laplacian_of`` when given)."""
+        nc = self.P.n_centre
+        active = ~dirichlet & ~sf["skip"][:nc]
+        row_of = np.where(active, np.arange(nc), -1)
+        system = assemble_ppe_matrix(x=x, volume=self.volume0, n_centre=nc, offsets=offsets, indices=indices,
+                                     row_of=row_of, h=self.h, norm=self.norm, eta2=self.eta2, rho0=self.rho0,
+                                     extra_diag=sf["extra_diag"], skip=sf["skip"], full=True, coef=coef,
+                                     laplacian_of=laplacian_of)
+        return active, system
+
+    def _balance(self, lap, div_g, sf):
         """Hydrostatic balance of the PPE source, per centre (1/s^2).
 
         At rest ``u* = g dt`` and the source is the divergence ``D(g)`` of the wall jump; the
@@ -659,17 +679,15 @@ class ISPHStep:
         and under a Dirichlet surface the truncated rows, where no consistent balance exists).
         In porous zones (``coef``, c = n / (1 + dt D)) gravity's share of u* is ``c g dt`` and the
         operator is ``div(c grad P)``: both carry c, and hydrostatic pressure stays the solution.
-        ``div_g`` is ``D(g)``, the wet velocity divergence of gravity's share of u* (computed in the
-        same pass as u*'s own, :func:`~ispher.engine.operators.velocity_divergence_wet_pair`).
+        ``lap`` is the pair Laplacian ``M_pairs P_g`` on the unknowns' rows (from the assembly's pass,
+        :meth:`_assemble`); ``div_g`` is ``D(g)``, the wet velocity divergence of gravity's share of u*
+        (computed in the same pass as u*'s own, :func:`~ispher.engine.operators.velocity_divergence_wet_pair`).
         """
         nc = self.P.n_centre
-        pg = self.rho0 * (x[:nc] @ self.g)
-        lap = pair_laplacian(x, pg, self.volume0, sf["skip"], nc, offsets, indices, self.h, self.norm,
-                             self.eta2, self.rho0, coef)
         off = sf["dirichlet"] | sf["skip"][:nc]
         if self.FREE_SURFACE == "ghost":
             # ghosts: hydrostatic pressure at depth d under the surface, P_h = rho0 (-g . n) d
-            lap += sf["extra_diag"] * self.rho0 * np.maximum(-(sf["nrm"] @ self.g), 0.0) * sf["d"]
+            lap = lap + sf["extra_diag"] * self.rho0 * np.maximum(-(sf["nrm"] @ self.g), 0.0) * sf["d"]
         else:
             off = off | sf["near"]  # truncated rows under a Dirichlet surface: no consistent balance
         hyd = -lap / self.volume0[:nc]
@@ -711,6 +729,7 @@ class ISPHStep:
         # outward grad C); the shifting kernel's support (1.8 D0) is complete from the second row on
         tang = surface if self.SHIFT_NEAR == "surface_tangential" else near
         vtang = surface if self.SHIFT_VELOCITY_NEAR == "surface_tangential" else near
+        parts = []  # (coefficient, tangential mask) of each shift; one concentration gradient serves both
         if self.shift > 0.0:
             c = np.full(nf, self.shift)
             if self.shift_clump > 0.0:
@@ -720,8 +739,7 @@ class ISPHStep:
                 c[close] = self.shift_clump
             if self.SHIFT_NEAR == "off":
                 c[near] = 0.0
-            dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], tang, nf, offsets, indices,
-                                         self.hs, self.norm_s, c, cap)
+            parts.append((c, tang))
         if self.SHIFT_VELOCITY > 0.0:
             if self.SHIFT_VELOCITY_SCALE == "strain":
                 c = self.SHIFT_VELOCITY * self._strain_rate(x, u, offsets, indices) * dt
@@ -730,8 +748,15 @@ class ISPHStep:
                 c = self.SHIFT_VELOCITY * speed * dt / self.hs
             if self.SHIFT_VELOCITY_NEAR == "off":
                 c[near] = 0.0
-            dr += ops.shift_displacement(x, self.volume0, sf["skip"], sf["nrm"], vtang, nf, offsets, indices,
-                                         self.hs, self.norm_s, c, cap)
+            parts.append((np.ascontiguousarray(c, dtype=np.float64), vtang))
+        if parts:
+            active = np.zeros(nf, np.bool_)
+            for c, _ in parts:
+                active |= c > 0.0
+            grad = ops.concentration_gradient(x, self.volume0, sf["skip"], active, nf, offsets, indices, self.hs,
+                                              self.norm_s)
+            for c, mask in parts:
+                dr += ops.shift_from_gradient(grad, sf["nrm"], mask, self.hs, c, cap)
         return dr
 
     def _strain_rate(self, x, u, offsets, indices):

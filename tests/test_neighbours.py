@@ -1,6 +1,7 @@
 """Cell-linked list equals a brute-force search."""
 import numpy as np
 
+from ispher.engine import neighbours
 from ispher.engine.neighbours import build_neighbour_list, cell_order
 
 
@@ -25,6 +26,19 @@ def test_neighbour_list_equals_brute_force():
         got = indices[offsets[a]:offsets[a + 1]].tolist()
         assert len(got) == len(set(got)), "duplicate neighbour"
         assert set(got) == ref[a]
+
+
+def test_crowded_centres_fall_back_to_the_two_pass_search(monkeypatch):
+    """A centre with more neighbours than the one-pass buffer holds gets the same list, in the same order."""
+    rng = np.random.default_rng(4)
+    x = rng.uniform([0.0, 0.0], [0.5, 0.5], size=(800, 2))
+    one_pass = build_neighbour_list(x, 600, 0.06)
+    assert np.diff(one_pass[0]).max() > 8
+    monkeypatch.setattr(neighbours, "GATHER_CAPACITY", 8)
+    two_pass = build_neighbour_list(x, 600, 0.06)
+    assert np.array_equal(one_pass[0], two_pass[0]) and np.array_equal(one_pass[1], two_pass[1])
+    ref = brute(x, 600, 0.06)
+    assert all(set(two_pass[1][two_pass[0][a]:two_pass[0][a + 1]].tolist()) == ref[a] for a in range(600))
 
 
 def test_cell_order_is_a_permutation():

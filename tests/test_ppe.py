@@ -98,3 +98,31 @@ def test_closed_box_null_space_is_pinned():
     A = sp.csr_matrix((vals, cols, indptr), shape=(n, n))
     assert abs(A - A.T).max() == 0.0
     assert np.linalg.eigvalsh(A.toarray()).min() > 0
+
+
+def test_assembly_pass_gives_the_pair_laplacian_of_a_field():
+    """The hydrostatic balance takes ``M_pairs P_g`` from the assembly's own pass: on every unknown's row it
+    equals the separate pair Laplacian bit for bit (with a variable coefficient and skipped neighbours too)."""
+    from ispher.ppe.assembly import pair_laplacian
+
+    d0 = 0.05
+    x = block_lattice((0, 0), (1, 0.6), d0)
+    n = len(x)
+    h = 1.3 * d0
+    rng = np.random.default_rng(5)
+    x = x + rng.uniform(-0.1, 0.1, x.shape) * d0
+    off, idx = build_neighbour_list(x, n, 2 * h + 0.3 * d0)
+    skip = np.zeros(n, np.bool_)
+    skip[rng.choice(n, 20, replace=False)] = True
+    row_of = np.where((x[:, 1] < 0.55) & ~skip, np.arange(n), -1)
+    coef = rng.uniform(0.3, 1.0, n)
+    field = RHO0 * 9.81 * (0.6 - x[:, 1])
+    kw = dict(x=x, volume=np.full(n, d0 * d0), n_centre=n, offsets=off, indices=idx, row_of=row_of, h=h,
+              norm=kernel_norm(h), eta2=(0.1 * h) ** 2, rho0=RHO0, skip=skip, full=True, coef=coef)
+    *matrix, lap = assemble_ppe_matrix(**kw, laplacian_of=field)
+    plain = assemble_ppe_matrix(**kw)
+    assert all(np.array_equal(a, b) for a, b in zip(matrix, plain))
+    ref = pair_laplacian(x, field, kw["volume"], skip, n, off, idx, h, kw["norm"], kw["eta2"], RHO0, coef)
+    rows = row_of >= 0
+    assert np.array_equal(lap[rows], ref[rows])
+    assert np.abs(ref[rows]).max() > 0 and (lap[~rows] == 0).all()

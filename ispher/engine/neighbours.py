@@ -46,29 +46,6 @@ def bin_particles(x, lo0, lo1, cell, nx, ny):
 
 
 @jit_parallel
-def _count(x, n_centre, cutoff2, cell_of, cell_start, sorted_idx, nx, ny):
-    counts = np.zeros(n_centre, np.int64)
-    for a in prange(n_centre):
-        c = cell_of[a]
-        cx = c % nx
-        cy = c // nx
-        k = 0
-        for jy in range(max(cy - 1, 0), min(cy + 2, ny)):
-            for jx in range(max(cx - 1, 0), min(cx + 2, nx)):
-                cc = jy * nx + jx
-                for s in range(cell_start[cc], cell_start[cc + 1]):
-                    b = sorted_idx[s]
-                    if b == a:
-                        continue
-                    dx = x[a, 0] - x[b, 0]
-                    dy = x[a, 1] - x[b, 1]
-                    if dx * dx + dy * dy < cutoff2:
-                        k += 1
-        counts[a] = k
-    return counts
-
-
-@jit_parallel
 def _fill(x, n_centre, cutoff2, cell_of, cell_start, sorted_idx, nx, ny, offsets):
     indices = np.empty(offsets[n_centre], np.int64)
     for a in prange(n_centre):
@@ -91,13 +68,69 @@ def _fill(x, n_centre, cutoff2, cell_of, cell_start, sorted_idx, nx, ny, offsets
     return indices
 
 
+@jit_parallel
+def _gather(x, n_centre, cutoff2, cell_of, cell_start, sorted_idx, nx, ny, cap):
+    """One search pass: the neighbours of each centre (in :func:`_fill`'s order) into row ``a`` of a
+    ``(n_centre, cap)`` buffer, and their number (counted on past ``cap``: then the buffer is incomplete)."""
+    buf = np.empty((n_centre, cap), np.int32)
+    counts = np.zeros(n_centre, np.int64)
+    for a in prange(n_centre):
+        c = cell_of[a]
+        cx = c % nx
+        cy = c // nx
+        k = 0
+        for jy in range(max(cy - 1, 0), min(cy + 2, ny)):
+            for jx in range(max(cx - 1, 0), min(cx + 2, nx)):
+                cc = jy * nx + jx
+                for s in range(cell_start[cc], cell_start[cc + 1]):
+                    b = sorted_idx[s]
+                    if b == a:
+                        continue
+                    dx = x[a, 0] - x[b, 0]
+                    dy = x[a, 1] - x[b, 1]
+                    if dx * dx + dy * dy < cutoff2:
+                        if k < cap:
+                            buf[a, k] = b
+                        k += 1
+        counts[a] = k
+    return buf, counts
+
+
+@jit_parallel
+def _compact(buf, offsets):
+    n_centre = offsets.size - 1
+    indices = np.empty(offsets[n_centre], np.int64)
+    for a in prange(n_centre):
+        k0 = offsets[a]
+        for m in range(offsets[a + 1] - k0):
+            indices[k0 + m] = buf[a, m]
+    return indices
+
+
+@jit
+def _bounds(x):
+    lo0 = lo1 = np.inf
+    hi0 = hi1 = -np.inf
+    for i in range(x.shape[0]):
+        lo0 = min(lo0, x[i, 0])
+        hi0 = max(hi0, x[i, 0])
+        lo1 = min(lo1, x[i, 1])
+        hi1 = max(hi1, x[i, 1])
+    return lo0, lo1, hi0, hi1
+
+
 def grid_for(x, cutoff):
     """Cell grid covering the particles: ``(lo0, lo1, nx, ny)``."""
-    lo = x.min(axis=0) - 1e-9
-    hi = x.max(axis=0) + 1e-9
-    nx = max(int(np.ceil((hi[0] - lo[0]) / cutoff)), 1)
-    ny = max(int(np.ceil((hi[1] - lo[1]) / cutoff)), 1)
-    return float(lo[0]), float(lo[1]), nx, ny
+    lo0, lo1, hi0, hi1 = _bounds(x)
+    lo0, lo1, hi0, hi1 = lo0 - 1e-9, lo1 - 1e-9, hi0 + 1e-9, hi1 + 1e-9
+    nx = max(int(np.ceil((hi0 - lo0) / cutoff)), 1)
+    ny = max(int(np.ceil((hi1 - lo1) / cutoff)), 1)
+    return float(lo0), float(lo1), nx, ny
+
+
+#: neighbours per centre that the one-pass search holds (a square lattice has 22 within 2h + skin at
+#: h = 1.3 D0); a centre with more makes the build count first and fill second (two passes)
+GATHER_CAPACITY = 64
 
 
 def build_neighbour_list(x, n_centre, cutoff):
@@ -108,10 +141,13 @@ def build_neighbour_list(x, n_centre, cutoff):
     x = np.ascontiguousarray(x, dtype=np.float64)
     lo0, lo1, nx, ny = grid_for(x, cutoff)
     cell_of, cell_start, sorted_idx = bin_particles(x, lo0, lo1, cutoff, nx, ny)
-    counts = _count(x, n_centre, cutoff * cutoff, cell_of, cell_start, sorted_idx, nx, ny)
+    buf, counts = _gather(x, n_centre, cutoff * cutoff, cell_of, cell_start, sorted_idx, nx, ny, GATHER_CAPACITY)
     offsets = np.zeros(n_centre + 1, np.int64)
     np.cumsum(counts, out=offsets[1:])
-    indices = _fill(x, n_centre, cutoff * cutoff, cell_of, cell_start, sorted_idx, nx, ny, offsets)
+    if n_centre and counts.max() > GATHER_CAPACITY:
+        indices = _fill(x, n_centre, cutoff * cutoff, cell_of, cell_start, sorted_idx, nx, ny, offsets)
+    else:
+        indices = _compact(buf, offsets)
     return offsets, indices
 
 

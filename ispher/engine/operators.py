@@ -316,12 +316,13 @@ def nearest_fluid_distance(x, n_fluid, offsets, indices):
 
 
 @jit_parallel
-def fluid_boundary_sums(x, volume, n_fluid, n_centre, offsets, indices, h, norm):
-    """Shepard sums ``sum_b V_b W_ab`` (self included) split into fluid and boundary neighbours."""
+def fluid_boundary_sums(x, volume, n_fluid, n_centre, offsets, indices, h, norm, first=0):
+    """Shepard sums ``sum_b V_b W_ab`` (self included) split into fluid and boundary neighbours, of the
+    centres from ``first`` on (the entries before it are left at 0)."""
     s_f = np.zeros(n_centre)
     s_b = np.zeros(n_centre)
     w0 = w_cubic(0.0, h, norm)
-    for a in prange(n_centre):
+    for a in prange(first, n_centre):
         sf = 0.0
         sb = 0.0
         if a < n_fluid:
@@ -499,20 +500,12 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
 
 
 @jit_parallel
-def shift_displacement(x, volume, skip, normal, tangential_only, n_fluid, offsets, indices, hs, norm_s, coeff, cap):
-    """Fickian particle shifting ``dr_a = -D_a grad C_a`` (Xu et al. 2009; Lind et al. 2012).
-
-    ``grad C_a = sum_b V_b grad_a W(r_ab, hs)``, ``D_a = coeff[a] hs^2``. ``hs`` is the
-    shifting kernel's own smoothing length, chosen so that a square lattice is a stable
-    equilibrium of the shift (the lattice sum of the Hessian of W must be positive
-    semi-definite: true at 0.9 D0, false at 1.3 D0, where shifting would amplify diagonal
-    and checkerboard modes). Particles with ``tangential_only`` set (near a free surface,
-    whose truncated support gives a spurious outward ``grad C``) shift along the surface
-    (unit ``normal``) only. Each shift is capped at ``cap``.
-    """
-    dr = np.zeros((n_fluid, 2))
+def concentration_gradient(x, volume, skip, active, n_fluid, offsets, indices, hs, norm_s):
+    """``grad C_a = sum_b V_b grad_a W(r_ab, hs)`` of the fluid particles with ``active[a]`` (zero for the
+    others), with the shifting kernel's own smoothing length ``hs`` (see :func:`shift_displacement`)."""
+    grad = np.zeros((n_fluid, 2))
     for a in prange(n_fluid):
-        if coeff[a] <= 0.0:
+        if not active[a]:
             continue
         gx = 0.0
         gy = 0.0
@@ -528,8 +521,22 @@ def shift_displacement(x, volume, skip, normal, tangential_only, n_fluid, offset
             f = volume[b] * dwdr_cubic(r, hs, norm_s) / r
             gx += f * dx
             gy += f * dy
-        sx = -coeff[a] * hs * hs * gx
-        sy = -coeff[a] * hs * hs * gy
+        grad[a, 0] = gx
+        grad[a, 1] = gy
+    return grad
+
+
+@jit_parallel
+def shift_from_gradient(grad, normal, tangential_only, hs, coeff, cap):
+    """``dr_a = -D_a grad C_a``, ``D_a = coeff[a] hs^2``, along the surface only (unit ``normal``) where
+    ``tangential_only``, capped at ``cap`` (see :func:`shift_displacement`)."""
+    n = grad.shape[0]
+    dr = np.zeros((n, 2))
+    for a in prange(n):
+        if coeff[a] <= 0.0:
+            continue
+        sx = -coeff[a] * hs * hs * grad[a, 0]
+        sy = -coeff[a] * hs * hs * grad[a, 1]
         if tangential_only[a]:
             sn = sx * normal[a, 0] + sy * normal[a, 1]
             sx -= sn * normal[a, 0]
@@ -541,3 +548,20 @@ def shift_displacement(x, volume, skip, normal, tangential_only, n_fluid, offset
         dr[a, 0] = sx
         dr[a, 1] = sy
     return dr
+
+
+def shift_displacement(x, volume, skip, normal, tangential_only, n_fluid, offsets, indices, hs, norm_s, coeff, cap):
+    """Fickian particle shifting ``dr_a = -D_a grad C_a`` (Xu et al. 2009; Lind et al. 2012).
+
+    ``grad C_a = sum_b V_b grad_a W(r_ab, hs)``, ``D_a = coeff[a] hs^2``. ``hs`` is the
+    shifting kernel's own smoothing length, chosen so that a square lattice is a stable
+    equilibrium of the shift (the lattice sum of the Hessian of W must be positive
+    semi-definite: true at 0.9 D0, false at 1.3 D0, where shifting would amplify diagonal
+    and checkerboard modes). Particles with ``tangential_only`` set (near a free surface,
+    whose truncated support gives a spurious outward ``grad C``) shift along the surface
+    (unit ``normal``) only. Each shift is capped at ``cap``. Two shifts with different
+    coefficients at the same positions share one :func:`concentration_gradient`.
+    """
+    coeff = np.ascontiguousarray(coeff, dtype=np.float64)
+    grad = concentration_gradient(x, volume, skip, coeff > 0.0, n_fluid, offsets, indices, hs, norm_s)
+    return shift_from_gradient(grad, normal, tangential_only, hs, coeff, cap)

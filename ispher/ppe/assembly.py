@@ -87,11 +87,13 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip, full):
 
 @jit_parallel
 def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr, extra_diag, skip, full,
-               coef):
+               coef, field):
     nnz = indptr[indptr.shape[0] - 1]
     cols = np.empty(nnz, np.int32)
     vals = np.empty(nnz)
     anchor = np.zeros(indptr.shape[0] - 1)
+    with_field = field.shape[0] > 0
+    lap = np.zeros(n_centre if with_field else 0)
     for a in prange(n_centre):
         ra = row_of[a]
         if ra < 0:
@@ -104,6 +106,7 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
         k = start + 1
         diag = 0.0
         dirichlet = 0.0
+        acc = 0.0
         for j in range(offsets[a], offsets[a + 1]):
             b = indices[j]
             if b >= n_centre or skip[b]:
@@ -112,6 +115,8 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
             if kab == 0.0:
                 continue
             kab = scaled_pair(kab, coef, a, b)
+            if with_field:
+                acc += kab * (field[a] - field[b])
             diag += kab
             rb = row_of[b]
             if rb >= 0:
@@ -127,6 +132,8 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
         cols[start] = ra
         vals[start] = diag
         anchor[ra] = dirichlet
+        if with_field:
+            lap[a] = acc
         # insertion sort of the row by column (canonical CSR for pyamg)
         for i in range(start + 1, k):
             c = cols[i]
@@ -138,11 +145,11 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
                 m -= 1
             cols[m + 1] = c
             vals[m + 1] = v
-    return cols, vals, anchor
+    return cols, vals, anchor, lap
 
 
 def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, extra_diag=None,
-                        skip=None, full=False, coef=None):
+                        skip=None, full=False, coef=None, laplacian_of=None):
     """CSR arrays ``(indptr, cols, vals)`` of M and the Dirichlet weight of each row.
 
     ``row_of[a]`` is the unknown index of centre ``a`` (rows numbered in centre
@@ -156,6 +163,10 @@ def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, nor
     right-hand side their solution is P = 0, and they decouple from the rest because no
     other row has them as a column). The matrix keeps its size and layout from step to
     step, so a multigrid hierarchy built for one step preconditions the next ones.
+
+    ``laplacian_of`` (a field on every centre, default none): also return, as a fifth item,
+    :func:`pair_laplacian` of it on the rows that are unknowns (0 on the others), computed in the
+    same pass from the same pair coefficients (equal to ``pair_laplacian`` there bit for bit).
     """
     if skip is None:
         skip = np.zeros(x.shape[0], np.bool_)
@@ -164,10 +175,13 @@ def assemble_ppe_matrix(*, x, volume, n_centre, offsets, indices, row_of, h, nor
     counts = _row_counts(x, n_centre, offsets, indices, row_of, 4.0 * h * h, skip, full)
     indptr = np.zeros(counts.shape[0] + 1, np.int64)
     np.cumsum(counts, out=indptr[1:])
-    cols, vals, anchor = _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr,
-                                    np.ascontiguousarray(extra_diag, dtype=np.float64), skip, full,
-                                    _coef(coef))
-    return indptr, cols, vals, anchor
+    field = np.zeros(0) if laplacian_of is None else np.ascontiguousarray(laplacian_of, dtype=np.float64)
+    cols, vals, anchor, lap = _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho0, indptr,
+                                         np.ascontiguousarray(extra_diag, dtype=np.float64), skip, full,
+                                         _coef(coef), field)
+    if laplacian_of is None:
+        return indptr, cols, vals, anchor
+    return indptr, cols, vals, anchor, lap
 
 
 def _coef(coef):
