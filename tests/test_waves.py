@@ -65,6 +65,21 @@ def test_solitary_formulas():
     np.testing.assert_allclose(left[:, 0], -u_th[:, 0])
 
 
+def test_arrival_time_is_the_crest_time_of_a_noisy_flat_topped_pulse():
+    """The half-height centroid finds a sech^2 pulse's crest time through gauge noise that moves the largest
+    sample by a tenth of the pulse's width, and refuses a record that cuts the pulse's upper half."""
+    from ispher.waves.gauges import arrival_time, crest
+
+    t = np.arange(0.0, 2.0, 2e-3)
+    pulse = 0.03 / np.cosh((t - 0.8) / 0.29) ** 2
+    noise = 0.004 * np.sin(2 * np.pi * t / 0.5 + 1.0)  # the +-D0/3, 0.5 s oscillation of a coarse gauge
+    assert abs(crest(t, pulse + noise)[0] - 0.8) > 0.02
+    assert abs(arrival_time(t, pulse + noise) - 0.8) < 0.006
+    assert abs(arrival_time(t, pulse) - 0.8) < 1e-4
+    with pytest.raises(ValueError, match="run longer"):
+        arrival_time(t[t < 0.9], pulse[t < 0.9])
+
+
 def test_stacked_columns_hold_the_profile():
     from ispher.geometry.build import build
     from ispher.waves.solitary import elevation
@@ -310,7 +325,8 @@ def test_sponge_takes_the_energy_of_a_wave_entering_it(form):
 def coarse_solitary():
     from ispher.simulation import Simulation
 
-    case = case_from_dict(flat_case(), source="<t>")
+    # to 1.25 s: the record holds the upper half of the pulse at G8 (crest at 0.9 s, half-height 0.26 s later)
+    case = case_from_dict(flat_case(end=1.25), source="<t>")
     sim = Simulation(case, progress=False)
     res = sim.run()
     assert res.status == "ok", res.reason
@@ -318,19 +334,23 @@ def coarse_solitary():
 
 
 def test_solitary_celerity_coarse(coarse_solitary):
-    """D0 = d/10 (A = 2 D0): crest celerity fitted over the gauges 2 d .. 8 d ahead within 4 %
-    of sqrt(g (d + A)) (measured +0.6 %; the validation tool at d/15: see README). The crest
-    of the stacked start is uneven (single-gauge crest times scatter by up to 0.08 s and
-    heights by -2 .. +30 %), so heights are only checked to stay between 0.9 A and 1.4 A."""
-    from ispher.waves.gauges import celerity_fit, crest
+    """D0 = d/10 (A = 2 D0): celerity fitted over the gauges 4 d .. 8 d ahead within 4 % of
+    sqrt(g (d + A)) (the validation tool at d/15: see README). The crest of the stacked start is
+    uneven (single-gauge crest times scatter by up to 0.08 s, heights by -2 .. +30 %): over 2 d .. 8 d
+    the times of the largest samples gave +0.6 %, +1.5 %, +3.1 % and +7.0 % in four runs that differ
+    only by round-off in the PPE solve, and over 4 d .. 8 d -7.4 % and -5.0 % in two of them. The
+    arrival times are therefore the half-height centroids of the pulses (those two: -0.2 % and
+    -2.0 %), from 4 d on because at 2 d and 3 d the upper half of the pulse is already there at t = 0.
+    Heights are only checked to stay in 0.9 .. 1.4 A."""
+    from ispher.waves.gauges import arrival_time, celerity_fit, crest
     from ispher.waves.solitary import celerity
 
     case, s, crossings = coarse_solitary
     c = celerity(0.03, 0.15, G)
-    n = range(2, 9)
-    crests = [crest(s["t"], s[f"G{i}"]) for i in n]
-    c_num = celerity_fit([1.05 + 0.15 * i for i in n], [tc for tc, _ in crests])
+    n = range(4, 9)
+    c_num = celerity_fit([1.05 + 0.15 * i for i in n], [arrival_time(s["t"], s[f"G{i}"]) for i in n])
     assert abs(c_num / c - 1.0) < 0.04, (c_num, c)
+    crests = [crest(s["t"], s[f"G{i}"]) for i in range(2, 9)]
     heights = np.array([hc for _, hc in crests]) / 0.03
     assert heights.min() > 0.9 and heights.max() < 1.4, heights
     assert crossings == 0

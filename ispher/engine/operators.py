@@ -258,31 +258,15 @@ def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, wall_nor
     return hit
 
 
-@jit_parallel
 def velocity_divergence_wet(x, u, rho, mass, skip, n_centre, offsets, indices, h, norm):
     """``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` over the neighbours not skipped."""
-    div_u = np.empty(n_centre)
-    for a in prange(n_centre):
-        su = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if skip[b]:
-                continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
-            if r <= 0.0:
-                continue
-            f = dwdr_cubic(r, h, norm) / r
-            su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
-        div_u[a] = su / rho[a]
-    return div_u
+    return velocity_divergence_wet_pair(x, u, u, rho, mass, skip, n_centre, offsets, indices, h, norm)[0]
 
 
 @jit_parallel
 def velocity_divergence_wet_pair(x, u, v, rho, mass, skip, n_centre, offsets, indices, h, norm):
-    """:func:`velocity_divergence_wet` of two velocity fields ``u``, ``v`` in one pass; each result equals a
-    separate call's bit for bit."""
+    """``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` over the neighbours not skipped, of two
+    velocity fields ``u``, ``v`` in one pass (the same sums as one field at a time)."""
     div_u = np.empty(n_centre)
     div_v = np.empty(n_centre)
     for a in prange(n_centre):

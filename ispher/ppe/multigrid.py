@@ -36,61 +36,54 @@ BLOCK_ROWS_MIN = 1000
 PARALLEL_ROWS_MIN = 1000
 
 
+@jit
+def _row_product(indptr, indices, data, x, i):
+    """Row ``i`` of ``A x`` (CSR)."""
+    s = 0.0
+    for k in range(indptr[i], indptr[i + 1]):
+        s += data[k] * x[indices[k]]
+    return s
+
+
+# the row loops over both cores for the large levels, and serially for the small ones (where a parallel
+# launch costs more than it saves)
 @jit_parallel
 def _spmv(indptr, indices, data, x, y):
-    """``y = A x`` (CSR), one row per iteration."""
+    """``y = A x``."""
     for i in prange(indptr.size - 1):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += data[k] * x[indices[k]]
-        y[i] = s
-
-
-@jit_parallel
-def _residual(indptr, indices, data, x, b, r):
-    """``r = b - A x`` (CSR)."""
-    for i in prange(indptr.size - 1):
-        s = b[i]
-        for k in range(indptr[i], indptr[i + 1]):
-            s -= data[k] * x[indices[k]]
-        r[i] = s
-
-
-@jit_parallel
-def _add_spmv(indptr, indices, data, x, y):
-    """``y += A x`` (CSR)."""
-    for i in prange(indptr.size - 1):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += data[k] * x[indices[k]]
-        y[i] += s
+        y[i] = _row_product(indptr, indices, data, x, i)
 
 
 @jit
 def _spmv_serial(indptr, indices, data, x, y):
     for i in range(indptr.size - 1):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += data[k] * x[indices[k]]
-        y[i] = s
+        y[i] = _row_product(indptr, indices, data, x, i)
+
+
+@jit_parallel
+def _residual(indptr, indices, data, x, b, r):
+    """``r = b - A x``."""
+    for i in prange(indptr.size - 1):
+        r[i] = b[i] - _row_product(indptr, indices, data, x, i)
 
 
 @jit
 def _residual_serial(indptr, indices, data, x, b, r):
     for i in range(indptr.size - 1):
-        s = b[i]
-        for k in range(indptr[i], indptr[i + 1]):
-            s -= data[k] * x[indices[k]]
-        r[i] = s
+        r[i] = b[i] - _row_product(indptr, indices, data, x, i)
+
+
+@jit_parallel
+def _add_spmv(indptr, indices, data, x, y):
+    """``y += A x``."""
+    for i in prange(indptr.size - 1):
+        y[i] += _row_product(indptr, indices, data, x, i)
 
 
 @jit
 def _add_spmv_serial(indptr, indices, data, x, y):
     for i in range(indptr.size - 1):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += data[k] * x[indices[k]]
-        y[i] += s
+        y[i] += _row_product(indptr, indices, data, x, i)
 
 
 @jit

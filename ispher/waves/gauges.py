@@ -25,6 +25,32 @@ def crest(t, eta, *, t_min: float = -np.inf, t_max: float = np.inf) -> tuple[flo
     return float(t[i]), float(eta[i])
 
 
+def arrival_time(t, eta, *, t_min: float = -np.inf, t_max: float = np.inf) -> float:
+    """Arrival time of a pulse at a gauge: the centroid in time of the record's part above half the
+    crest height (:func:`crest`), over the contiguous stretch around the crest.
+
+    A coarse solitary wave's crest is flat and "breathes" (D0 = d/10: heights -2 .. +30 % of A from
+    gauge to gauge), so the time of its largest sample jumps by up to 0.08 s; the half-height
+    centroid uses the whole top of the pulse. For a symmetric pulse both are the crest time. The
+    record must hold the pulse's whole upper half (else the centroid is early)."""
+    t, eta = np.asarray(t, float), np.asarray(eta, float)
+    tc, hc = crest(t, eta, t_min=t_min, t_max=t_max)
+    i = int(np.argmin(np.abs(t - tc)))
+    above = eta > 0.5 * hc
+    lo = i
+    while lo > 0 and above[lo - 1]:
+        lo -= 1
+    hi = i
+    while hi < len(t) - 1 and above[hi + 1]:
+        hi += 1
+    if lo == 0 or hi == len(t) - 1:
+        raise ValueError(f"the pulse's upper half at t = {tc:.3f} s runs past the record "
+                         f"({t[0]:g} .. {t[-1]:g} s): run longer")
+    w = eta[lo:hi + 1] - 0.5 * hc
+    ts = t[lo:hi + 1]
+    return float(np.trapezoid(w * ts, ts) / np.trapezoid(w, ts))
+
+
 def celerity_fit(x, t_crest) -> float:
     """Crest celerity (m/s): the least-squares slope of gauge position over crest arrival time."""
     slope, _ = np.polyfit(np.asarray(t_crest, float), np.asarray(x, float), 1)
