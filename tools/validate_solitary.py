@@ -66,7 +66,7 @@ def plot(path, t, series, theory, title):
 
 def flat(args, out):
     from ispher.case import load_case
-    from ispher.waves.gauges import celerity_fit, crest
+    from ispher.waves.gauges import arrival_time, celerity_fit, crest
     from ispher.waves.solitary import celerity, wave_number
 
     case_file = ROOT / "cases" / "solitary_flat.yaml"
@@ -93,6 +93,20 @@ def flat(args, out):
     c_num = celerity_fit([r[1] for r in fit], [r[2] for r in fit])
     print(f"celerity (fit over {', '.join(r[0] for r in fit)}): {c_num:.4f} m/s vs sqrt(g(d+A)) = {c_th:.4f} m/s: "
           f"{100 * (c_num - c_th) / c_th:+.2f} %  (goal within 2 %)")
+    # the same from the half-height centroids (robust to a flat, breathing crest), on the gauges whose
+    # record holds the pulse's whole upper half
+    arrivals = []
+    for name, x, _, _ in fit:
+        t_exp = (x - sol.crest_x) / c_th
+        try:
+            arrivals.append((name, x, arrival_time(t, data[name], t_min=t_exp - 1.5 / (k * c_th),
+                                                   t_max=t_exp + 1.5 / (k * c_th))))
+        except ValueError:
+            pass  # the upper half runs past the record's start or end
+    if len(arrivals) >= 3:
+        c_arr = celerity_fit([a[1] for a in arrivals], [a[2] for a in arrivals])
+        print(f"celerity from half-height arrival times (fit over {', '.join(a[0] for a in arrivals)}): "
+              f"{c_arr:.4f} m/s: {100 * (c_arr - c_th) / c_th:+.2f} %")
     first, last = fit[0], rows[-1]
     print(f"crest height at {last[0]} ({(last[1] - sol.crest_x) / d:.0f} d of travel): {last[3]:.5f} m, "
           f"{100 * (last[3] - A) / A:+.2f} % vs A, {100 * (last[3] - first[3]) / first[3]:+.2f} % vs {first[0]}  "
