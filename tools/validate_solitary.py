@@ -7,7 +7,8 @@
 Flat bed (cases/solitary_flat.yaml, A/d = 0.2): the crest arrival time at gauges
 G2..G10 (2 d .. 10 d from the initial crest; sub-sample parabola at the peak) gives the
 celerity by a least-squares fit, compared with c = sqrt(g (d + A)) (thesis 3.24; goal
-within 2 %); the crest height at G10 against A and against G2 (goal: loss under 5 %).
+within 2 %), and the same fit from the half-height arrival times (``arrival_time``, on the
+gauges whose record holds the pulse's whole upper half); the crest height at G10 against A and against G2 (goal: loss under 5 %).
 ``--reflection`` runs cases/solitary_absorbing.yaml (a longer channel, G_ref 8 d before
 the zone) and a reference run (the same without the zone in a tank long enough that
 nothing returns to G_ref before the end; kept in --reference and reused). The reflected
