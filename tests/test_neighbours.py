@@ -28,7 +28,7 @@ def test_neighbour_list_equals_brute_force():
         assert set(got) == ref[a]
 
 
-def test_crowded_centres_fall_back_to_the_two_pass_search(monkeypatch):
+def test_crowded_centres_fall_back_to_a_second_search(monkeypatch):
     """A centre with more neighbours than the one-pass buffer holds gets the same list, in the same order."""
     rng = np.random.default_rng(4)
     x = rng.uniform([0.0, 0.0], [0.5, 0.5], size=(800, 2))

@@ -46,32 +46,10 @@ def bin_particles(x, lo0, lo1, cell, nx, ny):
 
 
 @jit_parallel
-def _fill(x, n_centre, cutoff2, cell_of, cell_start, sorted_idx, nx, ny, offsets):
-    indices = np.empty(offsets[n_centre], np.int64)
-    for a in prange(n_centre):
-        c = cell_of[a]
-        cx = c % nx
-        cy = c // nx
-        k = offsets[a]
-        for jy in range(max(cy - 1, 0), min(cy + 2, ny)):
-            for jx in range(max(cx - 1, 0), min(cx + 2, nx)):
-                cc = jy * nx + jx
-                for s in range(cell_start[cc], cell_start[cc + 1]):
-                    b = sorted_idx[s]
-                    if b == a:
-                        continue
-                    dx = x[a, 0] - x[b, 0]
-                    dy = x[a, 1] - x[b, 1]
-                    if dx * dx + dy * dy < cutoff2:
-                        indices[k] = b
-                        k += 1
-    return indices
-
-
-@jit_parallel
 def _gather(x, n_centre, cutoff2, cell_of, cell_start, sorted_idx, nx, ny, cap):
-    """One search pass: the neighbours of each centre (in :func:`_fill`'s order) into row ``a`` of a
-    ``(n_centre, cap)`` buffer, and their number (counted on past ``cap``: then the buffer is incomplete)."""
+    """One search pass: the neighbours of each centre (cells row by row, particles in cell order) into
+    row ``a`` of a ``(n_centre, cap)`` buffer, and their number (counted on past ``cap``: then the buffer
+    is incomplete)."""
     buf = np.empty((n_centre, cap), np.int32)
     counts = np.zeros(n_centre, np.int64)
     for a in prange(n_centre):
@@ -129,7 +107,7 @@ def grid_for(x, cutoff):
 
 
 #: neighbours per centre that the one-pass search holds (a square lattice has 22 within 2h + skin at
-#: h = 1.3 D0); a centre with more makes the build count first and fill second (two passes)
+#: h = 1.3 D0); a centre with more makes the build search a second time with room for the most crowded
 GATHER_CAPACITY = 64
 
 
@@ -144,11 +122,9 @@ def build_neighbour_list(x, n_centre, cutoff):
     buf, counts = _gather(x, n_centre, cutoff * cutoff, cell_of, cell_start, sorted_idx, nx, ny, GATHER_CAPACITY)
     offsets = np.zeros(n_centre + 1, np.int64)
     np.cumsum(counts, out=offsets[1:])
-    if n_centre and counts.max() > GATHER_CAPACITY:
-        indices = _fill(x, n_centre, cutoff * cutoff, cell_of, cell_start, sorted_idx, nx, ny, offsets)
-    else:
-        indices = _compact(buf, offsets)
-    return offsets, indices
+    if n_centre and counts.max() > GATHER_CAPACITY:  # a crowded centre: search again with room for it
+        buf, _ = _gather(x, n_centre, cutoff * cutoff, cell_of, cell_start, sorted_idx, nx, ny, int(counts.max()))
+    return offsets, _compact(buf, offsets)
 
 
 def cell_order(x, cutoff):

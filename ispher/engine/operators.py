@@ -486,7 +486,13 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
 @jit_parallel
 def concentration_gradient(x, volume, skip, active, n_fluid, offsets, indices, hs, norm_s):
     """``grad C_a = sum_b V_b grad_a W(r_ab, hs)`` of the fluid particles with ``active[a]`` (zero for the
-    others), with the shifting kernel's own smoothing length ``hs`` (see :func:`shift_displacement`)."""
+    others): the gradient Fickian shifting moves particles down (:func:`shift_from_gradient`).
+
+    ``hs`` is the shifting kernel's own smoothing length, chosen so that a square lattice is a
+    stable equilibrium of the shift (the lattice sum of the Hessian of W must be positive
+    semi-definite: true at 0.9 D0, false at 1.3 D0, where shifting would amplify diagonal and
+    checkerboard modes). Two shifts with different coefficients at the same positions share it.
+    """
     grad = np.zeros((n_fluid, 2))
     for a in prange(n_fluid):
         if not active[a]:
@@ -512,8 +518,10 @@ def concentration_gradient(x, volume, skip, active, n_fluid, offsets, indices, h
 
 @jit_parallel
 def shift_from_gradient(grad, normal, tangential_only, hs, coeff, cap):
-    """``dr_a = -D_a grad C_a``, ``D_a = coeff[a] hs^2``, along the surface only (unit ``normal``) where
-    ``tangential_only``, capped at ``cap`` (see :func:`shift_displacement`)."""
+    """Fickian particle shifting ``dr_a = -D_a grad C_a`` (Xu et al. 2009; Lind et al. 2012),
+    ``D_a = coeff[a] hs^2``, from :func:`concentration_gradient`. Particles with ``tangential_only`` set
+    (near a free surface, whose truncated support gives a spurious outward ``grad C``) shift along the
+    surface (unit ``normal``) only. Each shift is capped at ``cap``."""
     n = grad.shape[0]
     dr = np.zeros((n, 2))
     for a in prange(n):
@@ -532,20 +540,3 @@ def shift_from_gradient(grad, normal, tangential_only, hs, coeff, cap):
         dr[a, 0] = sx
         dr[a, 1] = sy
     return dr
-
-
-def shift_displacement(x, volume, skip, normal, tangential_only, n_fluid, offsets, indices, hs, norm_s, coeff, cap):
-    """Fickian particle shifting ``dr_a = -D_a grad C_a`` (Xu et al. 2009; Lind et al. 2012).
-
-    ``grad C_a = sum_b V_b grad_a W(r_ab, hs)``, ``D_a = coeff[a] hs^2``. ``hs`` is the
-    shifting kernel's own smoothing length, chosen so that a square lattice is a stable
-    equilibrium of the shift (the lattice sum of the Hessian of W must be positive
-    semi-definite: true at 0.9 D0, false at 1.3 D0, where shifting would amplify diagonal
-    and checkerboard modes). Particles with ``tangential_only`` set (near a free surface,
-    whose truncated support gives a spurious outward ``grad C``) shift along the surface
-    (unit ``normal``) only. Each shift is capped at ``cap``. Two shifts with different
-    coefficients at the same positions share one :func:`concentration_gradient`.
-    """
-    coeff = np.ascontiguousarray(coeff, dtype=np.float64)
-    grad = concentration_gradient(x, volume, skip, coeff > 0.0, n_fluid, offsets, indices, hs, norm_s)
-    return shift_from_gradient(grad, normal, tangential_only, hs, coeff, cap)

@@ -87,28 +87,11 @@ def _add_spmv_serial(indptr, indices, data, x, y):
 
 
 @jit
-def _gs_rows(indptr, indices, data, x, b, lo, hi, forward):
-    """Gauss-Seidel in place over rows ``lo..hi-1``, forward or backward (pyamg's ``gauss_seidel``)."""
-    n = hi - lo
-    for m in range(n):
-        i = lo + m if forward else hi - 1 - m
-        diag = 0.0
-        s = b[i]
-        for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
-            if j == i:
-                diag = data[k]
-            else:
-                s -= data[k] * x[j]
-        if diag != 0.0:
-            x[i] = s / diag
-
-
-@jit
 def _gs_split_rows(indptr, mid, indices, data, x, x_old, b, lo, hi, forward):
-    """Gauss-Seidel over the rows ``lo..hi-1`` of a block whose rows hold their columns inside the
-    block first (``indptr[i]..mid[i]``, read from ``x``: the latest values) and the others after
-    (``mid[i]..indptr[i+1]``, read from ``x_old``: the values before the sweep)."""
+    """Gauss-Seidel over the rows ``lo..hi-1`` (forward or backward, as pyamg's ``gauss_seidel``) of a
+    block whose rows hold their columns inside the block first (``indptr[i]..mid[i]``, read from ``x``:
+    the latest values) and the others after (``mid[i]..indptr[i+1]``, read from ``x_old``: the values
+    before the sweep). With one block ``mid`` is ``indptr[1:]``: plain Gauss-Seidel in place."""
     n = hi - lo
     for m in range(n):
         i = lo + m if forward else hi - 1 - m
@@ -162,9 +145,9 @@ def _hybrid_sweep(indptr, mid, indices, data, x, x_old, b, bounds, forward):
 @jit
 def _symmetric_gs(indptr, mid, indices, data, x, x_old, b, bounds):
     """pyamg's symmetric sweep (forward, then backward); hybrid over the blocks if more than one."""
-    if bounds.size == 2:
-        _gs_rows(indptr, indices, data, x, b, 0, bounds[1], True)
-        _gs_rows(indptr, indices, data, x, b, 0, bounds[1], False)
+    if bounds.size == 2:  # one block: in place, no snapshot (x_old is never read)
+        _gs_split_rows(indptr, mid, indices, data, x, x, b, 0, bounds[1], True)
+        _gs_split_rows(indptr, mid, indices, data, x, x, b, 0, bounds[1], False)
     else:
         _hybrid_sweep(indptr, mid, indices, data, x, x_old, b, bounds, True)
         _hybrid_sweep(indptr, mid, indices, data, x, x_old, b, bounds, False)
