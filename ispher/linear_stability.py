@@ -83,7 +83,7 @@ class _StepMap:
         P, st = self.P, self.st
         return {"x": P.x.copy(), "u": P.u.copy(), "p": P.p.copy(), "rho": P.rho.copy(),
                 "fs": P.free_surface.copy(), "kind": P.kind.copy(), "crossed": st.crossed.copy(),
-                "contacts": st.wall_contacts}
+                "contacts": st.wall_contacts, "rest_speed": st.rest_speed}
 
     def _restore(self):
         P, st, b = self.P, self.st, self.base
@@ -95,6 +95,7 @@ class _StepMap:
         P.kind[:] = b["kind"]
         st.crossed[:] = b["crossed"]
         st.wall_contacts = b["contacts"]
+        st.rest_speed = b["rest_speed"]
 
     @property
     def state(self):

@@ -71,7 +71,9 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
   shift restores particle positions at rest (alpha = 0 has no other mechanism; lattice
   shear modes next to the surface grow at ~1 /s without it). The shifting kernel has
   its own h = 0.9 D0, for which the square lattice is a stable equilibrium (at 1.3 D0
-  Fickian shifting amplifies the same modes as the symmetric gradient).
+  Fickian shifting amplifies the same modes as the symmetric gradient). While the water
+  is at rest (``SHIFT_REST``) the constant shift is eight times stronger: the tank at rest
+  is otherwise a slowly unstable equilibrium (drift modes under the surface, 0.44 /s).
 """
 from __future__ import annotations
 
@@ -182,7 +184,7 @@ class ISPHStep:
     alpha = 0, 0.05 and 1 (PHYSICS.md acceptance) and keep a dam break ordered. The
     thesis as written is ``GRADIENT = "symmetric"``, ``FREE_SURFACE = "dirichlet"``,
     ``DUMMY_PRESSURE = "wall"``, ``DENSITY_EXPANSION = "never"``, ``WELL_BALANCED = False``,
-    ``SHIFT = 0``, ``SHIFT_VELOCITY = 0`` (its square lattice at rest is unstable: see the
+    ``SHIFT = 0``, ``SHIFT_REST = 0``, ``SHIFT_VELOCITY = 0`` (its square lattice at rest is unstable: see the
     module docstring). Class attributes are read when a step is constructed.
     """
 
@@ -222,6 +224,17 @@ class ISPHStep:
     #: close, and their crest height is sensitive to the shift (docs/stability.md, "Time step").
     SHIFT_CLUMP = 0.1
     SHIFT_CLUMP_DISTANCE = 0.7
+    #: extra constant-rate shift coefficient while the water is at rest, ``SHIFT_REST w`` with the gate
+    #: ``w = (1 - s^2/u_g^2)^2`` for ``s < u_g = SHIFT_REST_SPEED sqrt(g H)`` and 0 above (0 = off), H the
+    #: tallest fluid block. ``s`` is the largest fluid speed with a memory: ``s = max(v_max, s e^(-dt/tau))``,
+    #: ``tau = SHIFT_REST_MEMORY sqrt(H/g)``, so that a standing wave, whose velocities all vanish twice a
+    #: period, keeps the gate shut. Why: the tank at rest is a linearly unstable equilibrium (drift modes
+    #: in the rows under the surface grow at 0.44 /s with SHIFT alone, 0.02 /s with SHIFT + SHIFT_REST;
+    #: docs/stability.md), but a flow does not take a larger shift (1.4 times SHIFT breaks a solitary wave
+    #: up; a gate on each particle's own speed fed a sloshing wave at +0.067 /s against +0.022 /s).
+    SHIFT_REST = 0.07
+    SHIFT_REST_SPEED = 0.002
+    SHIFT_REST_MEMORY = 25.0
     #: velocity-scaled shifting ``D = A hs |u| dt`` (Skillen et al. 2013), A; 0 = off
     SHIFT_VELOCITY = 2.0
     #: what scales the velocity-scaled shift: "speed" (``D = A hs |u| dt``, Skillen et al. 2013) or
@@ -301,6 +314,13 @@ class ISPHStep:
                              "(the ghost moments enter the corrected gradient)")
         self.shift = float(self.SHIFT)
         self.shift_clump = float(self.SHIFT_CLUMP) if self.alpha == 0.0 else 0.0
+        self.shift_rest = float(self.SHIFT_REST)
+        g_abs = float(np.linalg.norm(case.fluid.gravity)) or 9.81
+        self.shift_rest_speed = float(self.SHIFT_REST_SPEED) * np.sqrt(g_abs * scene.fluid_height)
+        self.shift_rest_memory = float(self.SHIFT_REST_MEMORY) * np.sqrt(scene.fluid_height / g_abs)
+        #: the largest fluid speed with a memory (SHIFT_REST's gate), m/s
+        u0 = particles.u[:particles.n_fluid]
+        self.rest_speed = float(np.sqrt(np.max(np.einsum("ij,ij->i", u0, u0), initial=0.0)))
         self.spray_neighbours = self.SPRAY_SUPPORT * lattice_neighbours(2.0 * self.h / scene.spacing)
         self.hs = self.SHIFT_H * scene.spacing
         self.norm_s = kernel_norm(self.hs)
@@ -340,11 +360,14 @@ class ISPHStep:
         exactly as they stand, so that a resumed run sums over neighbours in the same order,
         preconditions with the same hierarchy and repeats the uninterrupted run."""
         x_ref = self._x_ref if self._nlist is not None else np.zeros((0, 2))
-        return {"x_ref": x_ref, "rebuilds": self._rebuilds, **self.solver.reuse_state()}
+        return {"x_ref": x_ref, "rebuilds": self._rebuilds, "rest_speed": self.rest_speed,
+                **self.solver.reuse_state()}
 
     def restore_resume_state(self, state) -> None:
         x_ref = np.asarray(state["x_ref"], float)
         self._rebuilds = int(state["rebuilds"])
+        if "rest_speed" in state:
+            self.rest_speed = float(state["rest_speed"])
         self._nlist = build_neighbour_list(x_ref, self.P.n_centre, self.cutoff) if x_ref.size else None
         self._x_ref = x_ref.copy() if x_ref.size else None
         if "ppe_counters" in state:
@@ -519,7 +542,7 @@ class ISPHStep:
             removed = removed.copy()
             removed[escaped] = True
         offsets, indices = self._list_for(x_new)
-        if self.shift > 0.0 or self.SHIFT_VELOCITY > 0.0:
+        if self.shift > 0.0 or self.shift_rest > 0.0 or self.SHIFT_VELOCITY > 0.0:
             t0 = time.perf_counter()
             x_new[:nf] += self._shift(x_new, u_new, dt, offsets, indices, sf, surface[:nf])
             offsets, indices = self._list_for(x_new)
@@ -730,13 +753,15 @@ class ISPHStep:
         tang = surface if self.SHIFT_NEAR == "surface_tangential" else near
         vtang = surface if self.SHIFT_VELOCITY_NEAR == "surface_tangential" else near
         parts = []  # (coefficient, tangential mask) of each shift; one concentration gradient serves both
-        if self.shift > 0.0:
+        if self.shift > 0.0 or self.shift_rest > 0.0:
             c = np.full(nf, self.shift)
+            if self.shift_rest > 0.0:
+                c += self.shift_rest * self._rest_gate(u, dt)
             if self.shift_clump > 0.0:
                 # particles closer than SHIFT_CLUMP_DISTANCE D0 to a fluid neighbour: a clump that
                 # nothing else separates at alpha = 0 (no density term)
                 close = ops.nearest_fluid_distance(x, nf, offsets, indices) < self.SHIFT_CLUMP_DISTANCE * self.scene.spacing
-                c[close] = self.shift_clump
+                c[close] = np.maximum(c[close], self.shift_clump)
             if self.SHIFT_NEAR == "off":
                 c[near] = 0.0
             parts.append((c, tang))
@@ -758,6 +783,16 @@ class ISPHStep:
             for c, mask in parts:
                 dr += ops.shift_from_gradient(grad, sf["nrm"], mask, self.hs, c, cap)
         return dr
+
+    def _rest_gate(self, u, dt):
+        """SHIFT_REST's gate, 1 at rest and 0 in a flow: ``(1 - s^2/u_g^2)^2`` of the remembered
+        largest speed ``s`` (updated here with this step's velocities; smooth in u about rest)."""
+        nf = self.P.n_fluid
+        v2 = float(np.max(np.einsum("ij,ij->i", u[:nf], u[:nf]), initial=0.0))
+        self.rest_speed = max(np.sqrt(v2), self.rest_speed * np.exp(-dt / self.shift_rest_memory))
+        if self.shift_rest_speed <= 0.0:
+            return 0.0
+        return max(0.0, 1.0 - (self.rest_speed / self.shift_rest_speed) ** 2) ** 2
 
     def _strain_rate(self, x, u, offsets, indices):
         """``|S| = sqrt(2 S_ij S_ij)`` (1/s) of the fluid particles, by the corrected gradient over

@@ -12,8 +12,9 @@ def _closest_after(make_tank, alpha, clump, steps=20):
     from ispher.simulation import Simulation
     from ispher.step import ISPHStep
 
-    old = ISPHStep.SHIFT_CLUMP
-    ISPHStep.SHIFT_CLUMP = clump
+    old = ISPHStep.SHIFT_CLUMP, ISPHStep.SHIFT_REST
+    # the tank is at rest: without SHIFT_REST = 0 the rest shift (0.08 in all) would separate the pair too
+    ISPHStep.SHIFT_CLUMP, ISPHStep.SHIFT_REST = clump, 0.0
     try:
         sim = Simulation(make_tank(d0=D0, alpha=alpha, end=1.0), out_dir=None, progress=False)
         P, nf = sim.particles, sim.particles.n_fluid
@@ -27,7 +28,7 @@ def _closest_after(make_tank, alpha, clump, steps=20):
         d = d.ravel()
         return np.sort(d)[1] / D0  # nearest neighbour of the moved particle
     finally:
-        ISPHStep.SHIFT_CLUMP = old
+        ISPHStep.SHIFT_CLUMP, ISPHStep.SHIFT_REST = old
 
 
 def test_the_clump_shift_separates_a_close_pair_at_alpha_zero(make_tank):

@@ -8,9 +8,10 @@
   the corrected gradient is exact for it, so a random displacement makes little flow 4 D0 and more
   below the surface (under a tenth of the surface row's); without the balance, or with the thesis's
   symmetric gradient, it does.
-- The coarse tank at rest (10 particles over the depth) has no mode that grows faster than 0.5 /s
-  (e-folding 2 s; the defaults measure 0.22 /s, docs/stability.md), and the check sees an unstable
-  treatment: the thesis's Dirichlet free surface (P = 0 on the surface particles) grows at over 1 /s.
+- The coarse tank at rest (10 particles over the depth) has no mode that grows faster than 0.05 /s
+  (e-folding 20 s; the defaults measure 0.027 /s, and 0.22 /s without the rest shift
+  ``ISPHStep.SHIFT_REST``, docs/stability.md), and the check sees an unstable treatment: the thesis's
+  Dirichlet free surface (P = 0 on the surface particles) grows at over 0.5 /s.
 """
 import numpy as np
 
@@ -34,7 +35,8 @@ def test_jacobian_matches_the_step_for_a_small_perturbation():
     J, dt, _ = step_jacobian(sim)
     step = _StepMap(sim, dt)
     z0, scale = step.state, step.scale
-    dz = 1e-5 * np.random.default_rng(3).standard_normal(z0.size)  # in D0 and D0/dt
+    # in D0 and D0/dt; small against the rest shift's gate speed (its (|u|/u_g)^2 is a non-linear term)
+    dz = 1e-6 * np.random.default_rng(3).standard_normal(z0.size)
     response = (step(z0 + dz * scale) - step(z0 - dz * scale)) / (2.0 * scale)
     assert np.linalg.norm(response - J @ dz) < 1e-3 * np.linalg.norm(J @ dz)
 
@@ -69,13 +71,16 @@ def test_any_arrangement_at_rest_is_an_equilibrium_below_the_surface_rows(monkey
     assert symmetric[4:].max() > 3.0 * flow[0], symmetric
 
 
-def test_tank_at_rest_has_no_fast_growing_mode():
+def test_tank_at_rest_has_no_fast_growing_mode(monkeypatch):
+    # measured 0.027 /s (e-folding 37 s) with the rest shift, 0.216 /s without it
     report = linear_stability(tank())
-    assert report.max_rate < 0.5, report.modes[0]
+    assert report.max_rate < 0.05, report.modes[0]
+    monkeypatch.setattr(ISPHStep, "SHIFT_REST", 0.0)
+    assert linear_stability(tank()).max_rate > 0.15
 
 
 def test_the_check_sees_the_dirichlet_surface_grow(monkeypatch):
     monkeypatch.setattr(ISPHStep, "FREE_SURFACE", "dirichlet")
     report = linear_stability(tank())
-    assert report.max_rate > 1.0, report.modes[0]
+    assert report.max_rate > 0.5, report.modes[0]  # measured 0.88 /s (3.0 /s without SHIFT_REST)
     assert report.modes[0].surface_share > 0.5

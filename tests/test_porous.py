@@ -362,14 +362,18 @@ def test_time_step_scale_is_the_clear_water_depth_over_a_porous_bed():
     assert math.isclose(clear_water_height(pts[pts[:, 1] < 0.3], [bed], d0), 0.0)
 
 
-def test_sloshing_over_a_darcy_bed_damps_as_linear_theory():
+def test_sloshing_over_a_darcy_bed_damps_as_linear_theory(monkeypatch):
     """A standing wave over a porous bed loses amplitude at the rate of the linear dispersion
     relation of ispher.porous.wave_damping (eq. 1': potential flow over the bed momentum of thesis
     eq. 6.4; to first order K_h k tanh(k hp) / (2 cosh^2 kh), Reid & Kajiura 1957). The step's
     linearised damping of sloshing modes 1-3 (ispher.linear_stability.mode_near), over the bed
     minus over a solid floor (the numerics' own damping), must match it within 15 %. Measured
     0.89 / 0.96 / 1.01 at 8 particles over the depth, 0.86-0.97 at 10 and 15 (tools/porous_sloshing.py
-    --linear); without the drag the difference would be 0."""
+    --linear); without the drag the difference would be 0.
+
+    Without ``ISPHStep.SHIFT_REST``: linearised about rest, the rest shift is fully on (it is gated off
+    above 0.2 % of sqrt(g H), which a wave of these amplitudes exceeds); with it the bed's extra
+    damping is 0.40 of the theory's."""
     import math
     import sys
 
@@ -380,6 +384,9 @@ def test_sloshing_over_a_darcy_bed_damps_as_linear_theory():
     sys.path.insert(0, str(ROOT / "tools"))
     from porous_sloshing import case_dict, modal_rates
 
+    from ispher.step import ISPHStep
+
+    monkeypatch.setattr(ISPHStep, "SHIFT_REST", 0.0)
     common = dict(spacing=0.025, length=1.0, depth=0.2, bed=0.2, end=1.0, cf_off=True)
     bed, _ = modal_rates(case_dict(porous=True, **common), modes=3, depth=0.2)
     solid, _ = modal_rates(case_dict(porous=False, **common), modes=3, depth=0.2)

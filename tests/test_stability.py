@@ -78,6 +78,25 @@ def test_coarse_tank_held_at_rest(make_tank):
     assert w["drift_max_d0"] < 0.1 and w["n_outside"] == 0 and w["wall_crossings"] == 0, w
 
 
+def test_the_rest_shift_is_shut_by_a_flow_and_stays_shut(make_tank):
+    """ISPHStep.SHIFT_REST acts only while the water is at rest: its gate is 1 at rest, 0 as soon as any
+    fluid particle moves faster than u_g, and it stays shut while the remembered speed decays over tau (a
+    standing wave's velocities vanish twice a period; a gate without memory fed the sloshing tank)."""
+    from ispher.simulation import Simulation
+
+    st = Simulation(make_tank(d0=0.04, end=1.0), progress=False).stepper
+    u = np.zeros_like(st.P.u)
+    u_g, tau = st.shift_rest_speed, st.shift_rest_memory
+    assert u_g == pytest.approx(0.002 * math.sqrt(9.81 * 0.4)) and tau == pytest.approx(25 * math.sqrt(0.4 / 9.81))
+    assert st._rest_gate(u, 1e-3) == 1.0
+    u[7, 1] = 2.0 * u_g  # one particle is enough
+    assert st._rest_gate(u, 1e-3) == 0.0
+    u[:] = 0.0
+    assert st._rest_gate(u, 0.5 * tau) == 0.0  # remembered: 2 u_g e^-0.5 = 1.21 u_g
+    assert st._rest_gate(u, 1.0 * tau) == pytest.approx((1.0 - (2.0 * math.exp(-1.5)) ** 2) ** 2)
+    assert st.resume_state()["rest_speed"] == pytest.approx(2.0 * u_g * math.exp(-1.5))
+
+
 def test_rest_monitor_sees_drift_and_leaks(make_tank):
     from ispher.simulation import Simulation
     from ispher.stability import RestMonitor
