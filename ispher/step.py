@@ -232,8 +232,9 @@ class ISPHStep:
     #: in the rows under the surface grow at 0.44 /s with SHIFT alone, 0.02 /s with SHIFT + SHIFT_REST;
     #: docs/stability.md), but a flow does not take a larger shift (1.4 times SHIFT breaks a solitary wave
     #: up; a gate on each particle's own speed fed a sloshing wave at +0.067 /s against +0.022 /s).
+    #: At SHIFT_REST_SPEED = 0.002 the tank's own creep (0.02 /s) reached the gate at 33 s and ran away.
     SHIFT_REST = 0.07
-    SHIFT_REST_SPEED = 0.002
+    SHIFT_REST_SPEED = 0.005
     SHIFT_REST_MEMORY = 25.0
     #: velocity-scaled shifting ``D = A hs |u| dt`` (Skillen et al. 2013), A; 0 = off
     SHIFT_VELOCITY = 2.0

@@ -87,7 +87,7 @@ def test_the_rest_shift_is_shut_by_a_flow_and_stays_shut(make_tank):
     st = Simulation(make_tank(d0=0.04, end=1.0), progress=False).stepper
     u = np.zeros_like(st.P.u)
     u_g, tau = st.shift_rest_speed, st.shift_rest_memory
-    assert u_g == pytest.approx(0.002 * math.sqrt(9.81 * 0.4)) and tau == pytest.approx(25 * math.sqrt(0.4 / 9.81))
+    assert u_g == pytest.approx(0.005 * math.sqrt(9.81 * 0.4)) and tau == pytest.approx(25 * math.sqrt(0.4 / 9.81))
     assert st._rest_gate(u, 1e-3) == 1.0
     u[7, 1] = 2.0 * u_g  # one particle is enough
     assert st._rest_gate(u, 1e-3) == 0.0
