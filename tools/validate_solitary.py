@@ -3,6 +3,7 @@
     python tools/validate_solitary.py [--out out/validate_solitary] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_solitary.py --reflection [--baseline]   (cases/solitary_absorbing.yaml)
     python tools/validate_solitary.py --paddle                    (cases/solitary_paddle.yaml)
+    python tools/validate_solitary.py --paddle --travel           (cases/solitary_paddle_travel.yaml)
 
 Flat bed (cases/solitary_flat.yaml, A/d = 0.2): the crest arrival time at gauges
 G2..G10 (2 d .. 10 d from the initial crest; sub-sample parabola at the peak) gives the
@@ -24,7 +25,11 @@ zone can remove), and the first issue-4 measure (the largest raw elevation at G_
 after the incident wave). ``--baseline``
 runs the same without the absorbing zone (the end wall reflects). ``--paddle``: the wave made by Goring's piston law, its height
 at the gauge 5 d from the paddle against the target A (goal within 5 %) and its shape
-against sech^2. Writes PNGs into --out. Nothing here is tuned to pass.
+against sech^2. ``--paddle --travel``: the same paddle in a 4 m flume with gauges 2, 5, 10 and 15 d from it;
+the crest height after 10 d of travel (G15d over G5d; goal: loss under 5 %) and the celerity over G5d..G15d
+from the crest times and from the half-height arrival times (goal within 2 % of sqrt(g (d + A))), on a
+clean wave (the stacked start's crest breathes by about +-10 % of A). Writes PNGs into --out. Nothing here
+is tuned to pass.
 """
 import argparse
 import json
@@ -234,10 +239,11 @@ def paddle(args, out):
     """Run in this process: a callback follows the paddle and counts fluid behind it."""
     from ispher.case import load_case
     from ispher.simulation import Simulation
-    from ispher.waves.gauges import crest
+    from ispher.waves.gauges import arrival_time, celerity_fit, crest
     from ispher.waves.solitary import celerity, wave_number
 
-    case = load_case(ROOT / "cases" / "solitary_paddle.yaml", overrides=args.set)
+    name = "solitary_paddle_travel.yaml" if args.travel else "solitary_paddle.yaml"
+    case = load_case(ROOT / "cases" / name, overrides=args.set)
     gor = case.waves.paddle.goring
     A, d, g = gor.amplitude, gor.depth, float(np.linalg.norm(case.fluid.gravity))
     c, k = celerity(A, d, g), wave_number(A, d)
@@ -267,6 +273,20 @@ def paddle(args, out):
         rows.append((p.name, tc, hc, eta))
         print(f"  {p.name} ({(p.x - x_line) / d:.1f} d from the paddle): crest {hc:.5f} m at {tc:.3f} s "
               f"= {hc / A:.4f} A ({100 * (hc - A) / A:+.2f} %, goal within 5 %)")
+    if args.travel:
+        # 10 d of travel: from the gauge 5 d from the paddle (the wave made) to the one 15 d from it
+        far = [(p.x - x_line, r) for p, r in zip((p for p in case.probes if p.type == "gauge"), rows)
+               if p.x - x_line >= 5 * d - 1e-9]
+        (x5, r5), (x15, r15) = far[0], far[-1]
+        print(f"crest after {(x15 - x5) / d:.0f} d of travel ({r5[0]} -> {r15[0]}): {r5[2]:.5f} -> {r15[2]:.5f} m, "
+              f"{100 * (r15[2] / r5[2] - 1):+.2f} % (goal: loss under 5 %)")
+        xs = np.array([x for x, _ in far])
+        t_crest = [r[1] for _, r in far]
+        t_arr = [arrival_time(t, r[3], t_min=r[1] - 2.0 / (k * c), t_max=r[1] + 2.0 / (k * c)) for _, r in far]
+        for label, times in (("crest times", t_crest), ("half-height arrival times", t_arr)):
+            cf = celerity_fit(xs, times)
+            print(f"celerity over {', '.join(r[0] for _, r in far)} from the {label}: {cf:.4f} m/s against "
+                  f"sqrt(g (d + A)) = {c:.4f} m/s: {100 * (cf / c - 1):+.2f} % (goal within 2 %)")
     theory = [(t, A / np.cosh(k * c * (t - r[1])) ** 2) for r in rows]
     plot(out / "paddle.png", t, [(r[0], r[3]) for r in rows], theory, f"Goring paddle, target A/d = {A / d:.2f}")
     stroke = math.sqrt(16 * A * d / 3)
@@ -281,11 +301,12 @@ def main():
     ap.add_argument("--reflection", action="store_true")
     ap.add_argument("--baseline", action="store_true", help="with --reflection: without the absorbing zone")
     ap.add_argument("--paddle", action="store_true")
+    ap.add_argument("--travel", action="store_true", help="with --paddle: the 4 m flume, 10 d of travel")
     ap.add_argument("--reference", default=None, help="with --reflection: folder of the reference run (no zone, "
                     "long tank; run there if missing), default out/validate_solitary_reflection_reference")
     ap.add_argument("--rerun-reference", action="store_true")
     args = ap.parse_args()
-    name = "paddle" if args.paddle else ("reflection_baseline" if args.baseline else
+    name = ("paddle_travel" if args.travel else "paddle") if args.paddle else ("reflection_baseline" if args.baseline else
                                          "reflection" if args.reflection else "flat")
     out = Path(args.out or ROOT / "out" / f"validate_solitary_{name}")
     out.mkdir(parents=True, exist_ok=True)
