@@ -2,6 +2,7 @@
 
     python tools/validate_solitary.py [--out out/validate_solitary] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_solitary.py --reflection [--baseline]   (cases/solitary_absorbing.yaml)
+    python tools/validate_solitary.py --reflection --paddle       (cases/solitary_absorbing_paddle.yaml)
     python tools/validate_solitary.py --paddle                    (cases/solitary_paddle.yaml)
     python tools/validate_solitary.py --paddle --travel           (cases/solitary_paddle_travel.yaml)
 
@@ -135,21 +136,37 @@ def extended(case, length):
     return sets
 
 
+def source_wave(case):
+    """``(A, d, x_crest)`` of a case's solitary wave: its crest at ``x_crest + c t``. The stacked start's
+    crest is at ``crest_x`` at t = 0. Goring's paddle (``ispher.waves.paddle.GoringMotion``) makes
+    ``A sech^2(k (c t - (x - x_paddle) - lambda))``, ``k lambda = arccosh(1/sqrt(start_ratio))``: the crest of
+    a wave that would have stood at ``x_paddle - lambda`` at t = 0."""
+    from ispher.waves.solitary import wave_number
+
+    if case.waves.solitary is not None:
+        sol = case.waves.solitary
+        return sol.amplitude, sol.depth, sol.crest_x
+    gor = case.waves.paddle.goring
+    x_paddle = next(w for w in case.geometry.walls if w.name == case.waves.paddle.wall).points[0][0]
+    lam = math.acosh(1.0 / math.sqrt(gor.start_ratio)) / wave_number(gor.amplitude, gor.depth)
+    return gor.amplitude, gor.depth, x_paddle - lam
+
+
 def reflection(args, out, baseline):
     from ispher.case import load_case
     from ispher.case.schema import wall_polylines
     from ispher.waves.gauges import crest, reflected_crest, reflected_height, smooth
     from ispher.waves.solitary import celerity, wave_number
 
-    case_file = ROOT / "cases" / "solitary_absorbing.yaml"
+    case_file = ROOT / "cases" / ("solitary_absorbing_paddle.yaml" if args.paddle else "solitary_absorbing.yaml")
     sets = list(args.set) + (["waves.absorbing=[]"] if baseline else [])
     case = load_case(case_file, overrides=sets)
-    sol = case.waves.solitary
-    A, d, g = sol.amplitude, sol.depth, float(np.linalg.norm(case.fluid.gravity))
+    A, d, crest_x = source_wave(case)
+    g = float(np.linalg.norm(case.fluid.gravity))
     c, k = celerity(A, d, g), wave_number(A, d)
     c0 = math.sqrt(g * d)
     ref = next(p for p in case.probes if p.name == "G_ref")
-    t_inc = (ref.x - sol.crest_x) / c
+    t_inc = (ref.x - crest_x) / c
     xs = np.concatenate([pts[:, 0] for _, pts in wall_polylines(case)])
     tank = float(xs.max() - xs.min())
     x_far = float(xs.max())
@@ -162,7 +179,8 @@ def reflection(args, out, baseline):
     length_ref = math.ceil((need - float(xs.min())) / d0) * d0
     ref_sets = [x for x in args.set if not x.startswith("waves.absorbing")] + ["waves.absorbing=[]"] + \
         extended(case, length_ref)
-    ref_out = Path(args.reference) if args.reference else ROOT / "out" / "validate_solitary_reflection_reference"
+    ref_out = Path(args.reference) if args.reference else \
+        ROOT / "out" / ("validate_solitary_reflection_reference" + ("_paddle" if args.paddle else ""))
     ref_out.mkdir(parents=True, exist_ok=True)
     if not args.no_run:
         run_case(case_file, out, sets)
@@ -300,20 +318,23 @@ def main():
     ap.add_argument("--no-run", action="store_true", help="only analyse an existing --out")
     ap.add_argument("--reflection", action="store_true")
     ap.add_argument("--baseline", action="store_true", help="with --reflection: without the absorbing zone")
-    ap.add_argument("--paddle", action="store_true")
+    ap.add_argument("--paddle", action="store_true", help="alone: the Goring paddle's wave; with --reflection: "
+                    "the paddle's wave into the zone (cases/solitary_absorbing_paddle.yaml)")
     ap.add_argument("--travel", action="store_true", help="with --paddle: the 4 m flume, 10 d of travel")
     ap.add_argument("--reference", default=None, help="with --reflection: folder of the reference run (no zone, "
                     "long tank; run there if missing), default out/validate_solitary_reflection_reference")
     ap.add_argument("--rerun-reference", action="store_true")
     args = ap.parse_args()
-    name = ("paddle_travel" if args.travel else "paddle") if args.paddle else ("reflection_baseline" if args.baseline else
-                                         "reflection" if args.reflection else "flat")
+    name = ("reflection_baseline" if args.baseline else "reflection") if args.reflection else \
+        ("paddle_travel" if args.travel else "paddle") if args.paddle else "flat"
+    if args.reflection and args.paddle:
+        name += "_paddle"
     out = Path(args.out or ROOT / "out" / f"validate_solitary_{name}")
     out.mkdir(parents=True, exist_ok=True)
-    if args.paddle:
-        paddle(args, out)
-    elif args.reflection:
+    if args.reflection:
         reflection(args, out, args.baseline)
+    elif args.paddle:
+        paddle(args, out)
     else:
         flat(args, out)
 
