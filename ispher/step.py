@@ -754,10 +754,11 @@ class ISPHStep:
         tang = surface if self.SHIFT_NEAR == "surface_tangential" else near
         vtang = surface if self.SHIFT_VELOCITY_NEAR == "surface_tangential" else near
         parts = []  # (coefficient, tangential mask) of each shift; one concentration gradient serves both
+        speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))  # the rest gate's and the velocity-scaled shift's
         if self.shift > 0.0 or self.shift_rest > 0.0:
             c = np.full(nf, self.shift)
             if self.shift_rest > 0.0:
-                c += self.shift_rest * self._rest_gate(u, dt)
+                c += self.shift_rest * self._rest_gate(speed, dt)
             if self.shift_clump > 0.0:
                 # particles closer than SHIFT_CLUMP_DISTANCE D0 to a fluid neighbour: a clump that
                 # nothing else separates at alpha = 0 (no density term)
@@ -770,7 +771,6 @@ class ISPHStep:
             if self.SHIFT_VELOCITY_SCALE == "strain":
                 c = self.SHIFT_VELOCITY * self._strain_rate(x, u, offsets, indices) * dt
             else:
-                speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))
                 c = self.SHIFT_VELOCITY * speed * dt / self.hs
             if self.SHIFT_VELOCITY_NEAR == "off":
                 c[near] = 0.0
@@ -785,12 +785,12 @@ class ISPHStep:
                 dr += ops.shift_from_gradient(grad, sf["nrm"], mask, self.hs, c, cap)
         return dr
 
-    def _rest_gate(self, u, dt):
+    def _rest_gate(self, speed, dt):
         """SHIFT_REST's gate, 1 at rest and 0 in a flow: ``(1 - s^2/u_g^2)^2`` of the remembered
-        largest speed ``s`` (updated here with this step's velocities; smooth in u about rest)."""
-        nf = self.P.n_fluid
-        v2 = float(np.max(np.einsum("ij,ij->i", u[:nf], u[:nf]), initial=0.0))
-        self.rest_speed = max(np.sqrt(v2), self.rest_speed * np.exp(-dt / self.shift_rest_memory))
+        largest speed ``s``, updated here with this step's fluid ``speed`` (|u| of each particle; smooth
+        in u about rest)."""
+        v_max = float(np.max(speed, initial=0.0))
+        self.rest_speed = max(v_max, self.rest_speed * np.exp(-dt / self.shift_rest_memory))
         if self.shift_rest_speed <= 0.0:
             return 0.0
         return max(0.0, 1.0 - (self.rest_speed / self.shift_rest_speed) ** 2) ** 2

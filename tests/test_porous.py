@@ -372,7 +372,7 @@ def test_sloshing_over_a_darcy_bed_damps_as_linear_theory(monkeypatch):
     --linear); without the drag the difference would be 0.
 
     Without ``ISPHStep.SHIFT_REST``: linearised about rest, the rest shift is fully on (it is gated off
-    above 0.2 % of sqrt(g H), which a wave of these amplitudes exceeds); with it the bed's extra
+    above 0.5 % of sqrt(g H), which a wave of these amplitudes exceeds); with it the bed's extra
     damping is 0.40 of the theory's."""
     import math
     import sys

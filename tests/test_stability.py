@@ -85,15 +85,15 @@ def test_the_rest_shift_is_shut_by_a_flow_and_stays_shut(make_tank):
     from ispher.simulation import Simulation
 
     st = Simulation(make_tank(d0=0.04, end=1.0), progress=False).stepper
-    u = np.zeros_like(st.P.u)
     u_g, tau = st.shift_rest_speed, st.shift_rest_memory
     assert u_g == pytest.approx(0.005 * math.sqrt(9.81 * 0.4)) and tau == pytest.approx(25 * math.sqrt(0.4 / 9.81))
-    assert st._rest_gate(u, 1e-3) == 1.0
-    u[7, 1] = 2.0 * u_g  # one particle is enough
-    assert st._rest_gate(u, 1e-3) == 0.0
-    u[:] = 0.0
-    assert st._rest_gate(u, 0.5 * tau) == 0.0  # remembered: 2 u_g e^-0.5 = 1.21 u_g
-    assert st._rest_gate(u, 1.0 * tau) == pytest.approx((1.0 - (2.0 * math.exp(-1.5)) ** 2) ** 2)
+    speed = np.zeros(st.P.n_fluid)  # |u| of each fluid particle
+    assert st._rest_gate(speed, 1e-3) == 1.0
+    speed[7] = 2.0 * u_g  # one particle is enough
+    assert st._rest_gate(speed, 1e-3) == 0.0
+    speed[:] = 0.0
+    assert st._rest_gate(speed, 0.5 * tau) == 0.0  # remembered: 2 u_g e^-0.5 = 1.21 u_g
+    assert st._rest_gate(speed, 1.0 * tau) == pytest.approx((1.0 - (2.0 * math.exp(-1.5)) ** 2) ** 2)
     assert st.resume_state()["rest_speed"] == pytest.approx(2.0 * u_g * math.exp(-1.5))
 
 

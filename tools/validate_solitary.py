@@ -136,6 +136,11 @@ def extended(case, length):
     return sets
 
 
+def paddle_line(case) -> float:
+    """x (m) of the paddle wall's initial position."""
+    return next(w for w in case.geometry.walls if w.name == case.waves.paddle.wall).points[0][0]
+
+
 def source_wave(case):
     """``(A, d, x_crest)`` of a case's solitary wave: its crest at ``x_crest + c t``. The stacked start's
     crest is at ``crest_x`` at t = 0. Goring's paddle (``ispher.waves.paddle.GoringMotion``) makes
@@ -147,9 +152,8 @@ def source_wave(case):
         sol = case.waves.solitary
         return sol.amplitude, sol.depth, sol.crest_x
     gor = case.waves.paddle.goring
-    x_paddle = next(w for w in case.geometry.walls if w.name == case.waves.paddle.wall).points[0][0]
     lam = math.acosh(1.0 / math.sqrt(gor.start_ratio)) / wave_number(gor.amplitude, gor.depth)
-    return gor.amplitude, gor.depth, x_paddle - lam
+    return gor.amplitude, gor.depth, paddle_line(case) - lam
 
 
 def reflection(args, out, baseline):
@@ -265,7 +269,7 @@ def paddle(args, out):
     gor = case.waves.paddle.goring
     A, d, g = gor.amplitude, gor.depth, float(np.linalg.norm(case.fluid.gravity))
     c, k = celerity(A, d, g), wave_number(A, d)
-    x_line = next(w for w in case.geometry.walls if w.name == case.waves.paddle.wall).points[0][0]
+    x_line = paddle_line(case)
     track = {"t": [], "X": [], "behind": []}
 
     def follow(sim, _report):
