@@ -52,7 +52,7 @@ def scene_height(scene) -> float:
 
 def auto_max_speed(case, scene) -> float:
     """``10 sqrt(2 g H)``, H from :func:`scene_height` (g = 9.81 m/s2 for a case without gravity)."""
-    g = float(np.linalg.norm(case.fluid.gravity)) or 9.81
+    g = case.fluid.gravity_scale
     return AUTO_SPEED_FACTOR * math.sqrt(2.0 * g * scene_height(scene))
 
 

@@ -113,7 +113,7 @@ class Simulation:
         self.build_s = time.perf_counter() - t0
         self.progress = Progress(case.time.end, enabled=progress)
         d0 = case.particles.spacing
-        g = float(np.linalg.norm(case.fluid.gravity)) or 9.81
+        g = case.fluid.gravity_scale
         self.cfl = case.time.cfl
         self.dt_max = (self.cfl * d0 / math.sqrt(g * self.scene.fluid_height)
                        if case.time.dt_max == "auto" else float(case.time.dt_max))

@@ -316,7 +316,7 @@ class ISPHStep:
         self.shift = float(self.SHIFT)
         self.shift_clump = float(self.SHIFT_CLUMP) if self.alpha == 0.0 else 0.0
         self.shift_rest = float(self.SHIFT_REST)
-        g_abs = float(np.linalg.norm(case.fluid.gravity)) or 9.81
+        g_abs = case.fluid.gravity_scale
         self.shift_rest_speed = float(self.SHIFT_REST_SPEED) * np.sqrt(g_abs * scene.fluid_height)
         self.shift_rest_memory = float(self.SHIFT_REST_MEMORY) * np.sqrt(scene.fluid_height / g_abs)
         #: the largest fluid speed with a memory (SHIFT_REST's gate), m/s

@@ -124,6 +124,11 @@ class Fluid(_Model):
         unit="m2/s", ge=0)
     gravity: Vec2 = _field((0.0, -9.81), "Gravitational acceleration [gx, gy].", unit="m/s2")
 
+    @property
+    def gravity_scale(self) -> float:
+        """|g| (m/s2) of the scales sqrt(g H) and sqrt(H/g); 9.81 for a case without gravity."""
+        return float(np.linalg.norm(self.gravity)) or 9.81
+
 
 class Particles(_Model):
     """Particle resolution."""
