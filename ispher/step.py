@@ -139,17 +139,25 @@ def half_plane_tables(h, norm, eta2, rho0, n=1600):
     and, over the missing half plane ``s > d``: ``a1 = int k s`` (first moment of the
     Shao-Lo Laplacian weight ``k = -2 r W'/(r^2 + eta^2)/rho0``), ``b = int (W'/r) s^2`` and
     ``bt = int (W'/r) t^2`` (normal and tangential gradient moments; ``b(0) = bt(0) = -1/2``).
-    Midpoint quadrature on an n x n grid over the support.
+    Midpoint quadrature on an n x n grid over the support, summed over ``t`` one grid row at a time
+    (in the order of numpy's column sums of the whole grid, so the tables are the same bit for bit),
+    which holds 4n numbers where the whole grid's arrays held 10 n^2 (about 200 MB at n = 1600).
     """
     dy = 4.0 * h / n
     c = -2.0 * h + (np.arange(n) + 0.5) * dy
-    X, Y = np.meshgrid(c, c, indexing="ij")
-    R = np.hypot(X, Y)
-    q = R / h
-    W = norm * np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
-    dW = norm / h * np.where(q < 1, -3 * q + 2.25 * q**2, np.where(q < 2, -0.75 * (2 - q) ** 2, 0.0))
-    Wr = dW / R
-    K = -2.0 * R * dW / (R * R + eta2) / rho0
+    Y = c
+    sums = np.zeros((4, n))  # over t, for each s: W, k s, (W'/r) s^2, (W'/r) t^2
+    for X in c:  # one row of the grid: t = X, s = Y
+        R = np.hypot(X, Y)
+        q = R / h
+        W = norm * np.where(q < 1, 1 - 1.5 * q**2 + 0.75 * q**3, np.where(q < 2, 0.25 * (2 - q) ** 3, 0.0))
+        dW = norm / h * np.where(q < 1, -3 * q + 2.25 * q**2, np.where(q < 2, -0.75 * (2 - q) ** 2, 0.0))
+        Wr = dW / R
+        K = -2.0 * R * dW / (R * R + eta2) / rho0
+        sums[0] += W
+        sums[1] += K * Y
+        sums[2] += Wr * Y * Y
+        sums[3] += Wr * X * X
     area = dy * dy
     half = c > 0
     edges = np.concatenate([[0.0], c[half] + 0.5 * dy])
@@ -159,10 +167,10 @@ def half_plane_tables(h, norm, eta2, rho0, n=1600):
         return np.concatenate([tail[half], [0.0]])
 
     return {"d": edges,
-            "S": 1.0 - beyond(W.sum(axis=0) * area),
-            "a1": beyond((K * Y).sum(axis=0) * area),
-            "b": beyond((Wr * Y * Y).sum(axis=0) * area),
-            "bt": beyond((Wr * X * X).sum(axis=0) * area)}
+            "S": 1.0 - beyond(sums[0] * area),
+            "a1": beyond(sums[1] * area),
+            "b": beyond(sums[2] * area),
+            "bt": beyond(sums[3] * area)}
 
 
 def _largest_displacement(x, x_ref) -> float:

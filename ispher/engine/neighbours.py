@@ -77,7 +77,7 @@ def _gather(x, n_centre, cutoff2, cell_of, cell_start, sorted_idx, nx, ny, cap):
 @jit_parallel
 def _compact(buf, offsets):
     n_centre = offsets.size - 1
-    indices = np.empty(offsets[n_centre], np.int64)
+    indices = np.empty(offsets[n_centre], np.uint32)
     for a in prange(n_centre):
         k0 = offsets[a]
         for m in range(offsets[a + 1] - k0):
