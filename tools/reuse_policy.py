@@ -1,12 +1,22 @@
 """Effect of the multigrid-hierarchy reuse policy on time and on probe A, in one process.
 
     python tools/reuse_policy.py [--spacing 0.01] [--end 0.45] [--policy 1:1e-8 --policy 10:1e-8 ...]
+    python tools/reuse_policy.py --ensemble 12 [--policy 1:1e-8 --policy 10:1e-8]
 
 Each ``--policy K:TOL`` runs the Hu & Kashiwagi dam break with ``ppe.amg_reuse_steps=K``
 and ``ppe.tol=TOL`` one after the other (numba warmed first), and prints ms/step, the
 AMG set-up and CG ms/step, PCG iterations, the number of set-ups, probe A's raw and
 5 ms-mean peak and the pressure impulse over 0.30-0.45 s. Policies compared in one
 invocation share the machine's state; the probe figures do not depend on it.
+
+The impact at A is chaotic: any change of the step sequence moves its peak by tens of per cent
+(docs/performance.md), so one run per policy cannot show a 1 % effect. ``--ensemble N`` runs
+each policy N times, member ``m`` with its fluid particles displaced at start by a random
+``1e-6 D0`` (seed ``m``, the same seeds for every policy), and prints for each policy the
+members' mean and standard deviation of the peaks, their times and the impulse, and the
+difference of each policy's mean from the first policy's, with its standard error
+``sqrt(s1^2/N + s2^2/N)``: a systematic effect of the policy shows as a difference of several
+standard errors; one within about two is not resolved by N members.
 """
 import argparse
 import sys
@@ -25,32 +35,65 @@ def main():
     ap.add_argument("--spacing", default="0.01")
     ap.add_argument("--end", default="0.45")
     ap.add_argument("--policy", action="append", default=None, help="K:TOL (repeatable)")
+    ap.add_argument("--ensemble", type=int, default=0, help="N members per policy (start jittered by 1e-6 D0)")
     args = ap.parse_args()
-    policies = args.policy or ["1:1e-8", "10:1e-8", "1:1e-10", "10:1e-10"]
+    policies = args.policy or (["1:1e-8", "10:1e-8"] if args.ensemble else
+                               ["1:1e-8", "10:1e-8", "1:1e-10", "10:1e-10"])
     from ispher.case import load_case
     from ispher.simulation import Simulation
 
     case_path = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
     base = ["output.format=none", f"time.end={args.end}", f"particles.spacing={args.spacing}"]
     Simulation(load_case(case_path, overrides=base + ["time.end=0.002"]), progress=False).run()
+    stats = {}
     for pol in policies:
         k, tol = pol.split(":")
-        sim = Simulation(load_case(case_path, overrides=base + [f"ppe.amg_reuse_steps={k}", f"ppe.tol={tol}"]),
-                         progress=False)
-        t0 = time.perf_counter()
-        s = sim.run().summary
-        wall = time.perf_counter() - t0
-        n, tm = s["n_steps"], s["timing"]
-        t, a = np.asarray(sim.series["t"]), np.asarray(sim.series["A"])
-        tp, pp = peak(t, a, 0.25, min(0.5, t[-1]))
-        t5, p5 = peak(t, running_mean(t, a, 0.005), 0.25, min(0.5, t[-1]))
-        win = (t >= 0.3) & (t <= 0.45)
-        print(f"reuse {int(k):3d} tol {float(tol):g}: {n} steps, {1000 * wall / n:.1f} ms/step (set-up "
-              f"{1000 * tm['amg_setup'] / n:.1f}, CG {1000 * tm['cg_solve'] / n:.1f}), PCG it "
-              f"{s['ppe_iterations_mean']:.2f}, set-ups {sim.stepper.solver.setups}; A raw peak {pp:.0f} Pa at "
-              f"{tp:.4f} s, 5 ms mean {p5:.0f} Pa at {t5:.4f} s, impulse {np.trapezoid(a[win], t[win]):.2f} Pa s",
-              flush=True)
+        for member in range(max(args.ensemble, 1)):
+            sim = Simulation(load_case(case_path, overrides=base + [f"ppe.amg_reuse_steps={k}", f"ppe.tol={tol}"]),
+                             progress=False)
+            if args.ensemble:
+                P = sim.particles
+                rng = np.random.default_rng(member)
+                P.x[:P.n_fluid] += 1e-6 * float(args.spacing) * rng.uniform(-1.0, 1.0, (P.n_fluid, 2))
+            t0 = time.perf_counter()
+            s = sim.run().summary
+            wall = time.perf_counter() - t0
+            n, tm = s["n_steps"], s["timing"]
+            t, a = np.asarray(sim.series["t"]), np.asarray(sim.series["A"])
+            tp, pp = peak(t, a, 0.25, min(0.5, t[-1]))
+            t5, p5 = peak(t, running_mean(t, a, 0.005), 0.25, min(0.5, t[-1]))
+            win = (t >= 0.3) & (t <= 0.45)
+            imp = float(np.trapezoid(a[win], t[win]))
+            stats.setdefault(pol, []).append((pp, tp, p5, t5, imp, 1000 * wall / n, s["ppe_iterations_mean"]))
+            print(f"reuse {int(k):3d} tol {float(tol):g}{f' member {member}' if args.ensemble else ''}: {n} steps, "
+                  f"{1000 * wall / n:.1f} ms/step (set-up {1000 * tm['amg_setup'] / n:.1f}, CG "
+                  f"{1000 * tm['cg_solve'] / n:.1f}), PCG it {s['ppe_iterations_mean']:.2f}, set-ups "
+                  f"{sim.stepper.solver.setups}; A raw peak {pp:.0f} Pa at {tp:.4f} s, 5 ms mean {p5:.0f} Pa at "
+                  f"{t5:.4f} s, impulse {imp:.2f} Pa s", flush=True)
+    if args.ensemble > 1:
+        ensemble_report(stats, args.ensemble)
 
+
+def ensemble_report(stats, n):
+    """Mean and standard deviation per policy, and each policy's difference from the first one's."""
+    names = ("raw peak (Pa)", "time of raw peak (s)", "5 ms-mean peak (Pa)", "its time (s)", "impulse (Pa s)",
+             "ms/step", "PCG iterations")
+    pols = list(stats)
+    arr = {p: np.asarray(stats[p]) for p in pols}
+    print(f"\nensemble of {n} members per policy (mean +- standard deviation; difference from {pols[0]} "
+          "+- its standard error)")
+    for j, name in enumerate(names):
+        ref = arr[pols[0]][:, j]
+        cells = []
+        for p in pols:
+            v = arr[p][:, j]
+            cell = f"{p}: {v.mean():.5g} +- {v.std(ddof=1):.3g}"
+            if p != pols[0]:
+                d = v.mean() - ref.mean()
+                se = np.sqrt(v.var(ddof=1) / n + ref.var(ddof=1) / n)
+                cell += f" (diff {d:+.4g} +- {se:.3g}, {100 * d / ref.mean():+.1f} +- {100 * se / abs(ref.mean()):.1f} %)"
+            cells.append(cell)
+        print(f"  {name:22s} " + "; ".join(cells))
 
 if __name__ == "__main__":
     main()

@@ -107,8 +107,10 @@ def grid_for(x, cutoff):
 
 
 #: neighbours per centre that the one-pass search holds (a square lattice has 22 within 2h + skin at
-#: h = 1.3 D0); a centre with more makes the build search a second time with room for the most crowded
-GATHER_CAPACITY = 64
+#: h = 1.3 D0; the Hu & Kashiwagi dam break at D0 = 0.01 and 0.004 m never has more than 30, impact
+#: included); a centre with more makes the build search a second time with room for the most crowded.
+#: The buffer is 4 bytes per slot and centre, part of the run's memory peak.
+GATHER_CAPACITY = 40
 
 
 def build_neighbour_list(x, n_centre, cutoff):

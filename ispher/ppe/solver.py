@@ -161,6 +161,9 @@ class PPESolver:
         return PPEResult(p, iters, residual, converged, setup_s, solve_s)
 
     def _setup(self, A):
+        # the old hierarchy (pyamg's, its compiled copy and its matrix) is let go before the new one is
+        # built: pyamg's set-up is the run's memory peak, and it then holds one hierarchy, not two
+        self._ml = self._M = self._A_setup = None
         self._ml = build_hierarchy(A, self.preconditioner)
         self._M = Preconditioner(self._ml)
         self._A_setup = A  # kept for checkpoints: the hierarchy is rebuilt from it on resume
