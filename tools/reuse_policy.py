@@ -64,7 +64,8 @@ def main():
             t5, p5 = peak(t, running_mean(t, a, 0.005), 0.25, min(0.5, t[-1]))
             win = (t >= 0.3) & (t <= 0.45)
             imp = float(np.trapezoid(a[win], t[win]))
-            stats.setdefault(pol, []).append((pp, tp, p5, t5, imp, 1000 * wall / n, s["ppe_iterations_mean"]))
+            stats.setdefault(pol, []).append((pp, tp, p5, t5, imp, 1000 * wall / n, s["ppe_iterations_mean"],
+                                              s["E_den_max"], s["E_div_max"]))
             print(f"reuse {int(k):3d} tol {float(tol):g}{f' member {member}' if args.ensemble else ''}: {n} steps, "
                   f"{1000 * wall / n:.1f} ms/step (set-up {1000 * tm['amg_setup'] / n:.1f}, CG "
                   f"{1000 * tm['cg_solve'] / n:.1f}), PCG it {s['ppe_iterations_mean']:.2f}, set-ups "
@@ -77,7 +78,7 @@ def main():
 def ensemble_report(stats, n):
     """Mean and standard deviation per policy, and each policy's difference from the first one's."""
     names = ("raw peak (Pa)", "time of raw peak (s)", "5 ms-mean peak (Pa)", "its time (s)", "impulse (Pa s)",
-             "ms/step", "PCG iterations")
+             "ms/step", "PCG iterations", "E_den max", "E_div max (1/s)")
     pols = list(stats)
     arr = {p: np.asarray(stats[p]) for p in pols}
     print(f"\nensemble of {n} members per policy (mean +- standard deviation; difference from {pols[0]} "

@@ -6,6 +6,11 @@ particles, ``[n_centre, N)`` dummy particles. ``r_ab = r_a - r_b`` and
 Every pass loops over the neighbour list of a centre and only writes that centre's
 entry (gather), so all passes are ``prange``-parallel without races.
 
+The list holds the pairs within 2h plus the Verlet skin (a sixth of them lie beyond 2h on a square
+lattice, half beyond the shifting kernel's support): each pass drops a pair with ``r^2`` past
+:func:`support2` before its square root and kernel, which gives the same sums bit for bit (the
+kernel is exactly zero there).
+
 Passes that take a ``skip`` mask (length N) ignore neighbours ``b`` with ``skip[b]``
 set: the dry boundary particles above a free surface, which stand for air (see
 :meth:`ispher.step.ISPHStep._surface_model`).
@@ -16,18 +21,28 @@ from .jit import jit, jit_parallel, prange
 from .kernel import dwdr_cubic, w_cubic
 
 
+@jit
+def support2(h):
+    """A bound on ``r^2`` past which the cubic spline of smoothing length ``h`` is exactly zero: ``(2h)^2``
+    raised by 1e-9, so that no pair the kernel's own test ``r / h < 2`` keeps is dropped by rounding."""
+    return 4.0 * h * h * (1.0 + 1e-9)
+
+
 @jit_parallel
 def summation_density(x, mass, n_centre, offsets, indices, h, norm):
     """``rho_a = sum_b m_b W_ab`` with the self term (thesis eq. 2.18)."""
     rho = np.empty(n_centre)
     w0 = w_cubic(0.0, h, norm)
+    cut2 = support2(h)
     for a in prange(n_centre):
         s = mass[a] * w0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            s += mass[b] * w_cubic(np.sqrt(dx * dx + dy * dy), h, norm)
+            r2 = dx * dx + dy * dy
+            if r2 < cut2:
+                s += mass[b] * w_cubic(np.sqrt(r2), h, norm)
         rho[a] = s
     return rho
 
@@ -39,6 +54,7 @@ def summation_density_pair(x1, x2, mass, n_centre, offsets, indices, h, norm):
     rho1 = np.empty(n_centre)
     rho2 = np.empty(n_centre)
     w0 = w_cubic(0.0, h, norm)
+    cut2 = support2(h)
     for a in prange(n_centre):
         s1 = mass[a] * w0
         s2 = mass[a] * w0
@@ -46,10 +62,14 @@ def summation_density_pair(x1, x2, mass, n_centre, offsets, indices, h, norm):
             b = indices[k]
             dx = x1[a, 0] - x1[b, 0]
             dy = x1[a, 1] - x1[b, 1]
-            s1 += mass[b] * w_cubic(np.sqrt(dx * dx + dy * dy), h, norm)
+            r2 = dx * dx + dy * dy
+            if r2 < cut2:
+                s1 += mass[b] * w_cubic(np.sqrt(r2), h, norm)
             dx = x2[a, 0] - x2[b, 0]
             dy = x2[a, 1] - x2[b, 1]
-            s2 += mass[b] * w_cubic(np.sqrt(dx * dx + dy * dy), h, norm)
+            r2 = dx * dx + dy * dy
+            if r2 < cut2:
+                s2 += mass[b] * w_cubic(np.sqrt(r2), h, norm)
         rho1[a] = s1
         rho2[a] = s2
     return rho1, rho2
@@ -67,6 +87,7 @@ def velocity_and_position_divergence(x, u, rho, mass, volume, n_centre, offsets,
     """
     div_u = np.empty(n_centre)
     div_r = np.empty(n_centre)
+    cut2 = support2(h)
     for a in prange(n_centre):
         su = 0.0
         sr = 0.0
@@ -74,7 +95,10 @@ def velocity_and_position_divergence(x, u, rho, mass, volume, n_centre, offsets,
             b = indices[k]
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
+            r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
+            r = np.sqrt(r2)
             if r <= 0.0:
                 continue
             f = dwdr_cubic(r, h, norm) / r  # grad_a W_ab = f * r_ab
@@ -91,6 +115,7 @@ def density_and_divergence(x, u, mass, n_centre, offsets, indices, h, norm):
     rho = np.empty(n_centre)
     div_u = np.empty(n_centre)
     w0 = w_cubic(0.0, h, norm)
+    cut2 = support2(h)
     for a in prange(n_centre):
         s = mass[a] * w0
         su = 0.0
@@ -98,7 +123,10 @@ def density_and_divergence(x, u, mass, n_centre, offsets, indices, h, norm):
             b = indices[k]
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
+            r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
+            r = np.sqrt(r2)
             s += mass[b] * w_cubic(r, h, norm)
             if r > 0.0:
                 f = dwdr_cubic(r, h, norm) / r
@@ -117,6 +145,7 @@ def laminar_viscosity(x, u, rho, mass, n_fluid, n_centre, offsets, indices, h, n
     ``no_slip`` false they are left out (free slip).
     """
     acc = np.zeros((n_fluid, 2))
+    cut2 = support2(h)
     for a in prange(n_fluid):
         ax = 0.0
         ay = 0.0
@@ -127,6 +156,8 @@ def laminar_viscosity(x, u, rho, mass, n_fluid, n_centre, offsets, indices, h, n
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
             r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
             r = np.sqrt(r2)
             if r <= 0.0:
                 continue
@@ -269,6 +300,7 @@ def velocity_divergence_wet_pair(x, u, v, rho, mass, skip, n_centre, offsets, in
     velocity fields ``u``, ``v`` in one pass (the same sums as one field at a time)."""
     div_u = np.empty(n_centre)
     div_v = np.empty(n_centre)
+    cut2 = support2(h)
     for a in prange(n_centre):
         su = 0.0
         sv = 0.0
@@ -278,7 +310,10 @@ def velocity_divergence_wet_pair(x, u, v, rho, mass, skip, n_centre, offsets, in
                 continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
+            r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
+            r = np.sqrt(r2)
             if r <= 0.0:
                 continue
             f = dwdr_cubic(r, h, norm) / r
@@ -306,6 +341,7 @@ def fluid_boundary_sums(x, volume, n_fluid, n_centre, offsets, indices, h, norm,
     s_f = np.zeros(n_centre)
     s_b = np.zeros(n_centre)
     w0 = w_cubic(0.0, h, norm)
+    cut2 = support2(h)
     for a in prange(first, n_centre):
         sf = 0.0
         sb = 0.0
@@ -317,7 +353,10 @@ def fluid_boundary_sums(x, volume, n_fluid, n_centre, offsets, indices, h, norm,
             b = indices[k]
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            w = w_cubic(np.sqrt(dx * dx + dy * dy), h, norm)
+            r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
+            w = w_cubic(np.sqrt(r2), h, norm)
             if b < n_fluid:
                 sf += volume[b] * w
             else:
@@ -361,6 +400,7 @@ def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
     gs = np.zeros((n_centre, 2))
     count = np.zeros(n_centre, np.int64)
     w0 = w_cubic(0.0, h, norm)
+    cut2 = support2(h)
     for a in prange(n_centre):
         s = volume[a] * w0
         gx = 0.0
@@ -371,7 +411,10 @@ def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
                 continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
+            r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
+            r = np.sqrt(r2)
             if r <= 0.0 or r >= 2.0 * h:
                 continue
             s += volume[b] * w_cubic(r, h, norm)
@@ -437,6 +480,7 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
     """
     g = np.zeros((n_fluid, 2))
     porous = medium.shape[0] != 0
+    cut2 = support2(h)
     for a in prange(n_fluid):
         gx = 0.0
         gy = 0.0
@@ -452,7 +496,10 @@ def renormalised_pressure_gradient(x, p, volume, skip, rho0, n_fluid, offsets, i
                 pb += interface_jump(a, b, medium, rel, drag_force)
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
+            r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
+            r = np.sqrt(r2)
             if r <= 0.0 or r >= 2.0 * h:
                 continue
             f = volume[b] * dwdr_cubic(r, h, norm) / r  # V_b grad_a W_ab = f r_ab
@@ -494,6 +541,7 @@ def concentration_gradient(x, volume, skip, active, n_fluid, offsets, indices, h
     checkerboard modes). Two shifts with different coefficients at the same positions share it.
     """
     grad = np.zeros((n_fluid, 2))
+    cut2 = support2(hs)
     for a in prange(n_fluid):
         if not active[a]:
             continue
@@ -505,7 +553,10 @@ def concentration_gradient(x, volume, skip, active, n_fluid, offsets, indices, h
                 continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
-            r = np.sqrt(dx * dx + dy * dy)
+            r2 = dx * dx + dy * dy
+            if r2 >= cut2:
+                continue
+            r = np.sqrt(r2)
             if r <= 0.0 or r >= 2.0 * hs:
                 continue
             f = volume[b] * dwdr_cubic(r, hs, norm_s) / r
