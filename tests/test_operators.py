@@ -76,3 +76,36 @@ def test_laminar_viscosity_vanishes_for_uniform_flow_and_damps_shear(lattice):
     u = np.column_stack([x[:, 1] ** 2, np.zeros(len(x))])
     acc = ops.laminar_viscosity(x, u, rho, mass, len(x), len(x), off, idx, H, norm, 1e-3, (0.1 * H) ** 2, True)
     assert np.allclose(acc[inner, 0], 2e-3, rtol=3e-2)
+
+
+def test_a_list_with_a_skin_gives_the_sums_of_the_exact_support():
+    """The passes drop a pair past 2h before its kernel (ops.support2): with a list three times
+    wider than the support, including pairs within rounding of r = 2h, the summation density, the
+    divergences and the Shepard moments equal the sums over the pairs within 2h bit for bit."""
+    rng = np.random.default_rng(3)
+    x = block_lattice((0.0, 0.0), (0.2, 0.2), D0) + rng.uniform(-0.2, 0.2, (400, 2)) * D0
+    # pairs just inside 2h, at 2h and just past it (within the 1e-9 margin of ops.support2)
+    for k, r in enumerate((2 * H * (1 - 2e-10), 2 * H, 2 * H * (1 + 2e-10))):
+        x[10 + 3 * k] = x[200 + 3 * k] + (r, 0.0)
+    n = len(x)
+    norm = kernel_norm(H)
+    mass = np.full(n, RHO0 * D0 * D0)
+    u = rng.normal(size=(n, 2))
+    wide = build_neighbour_list(x, n, 6 * H)
+    # the same list, in the same order, without its pairs past 2h (so the sums run in the same order)
+    centre = np.repeat(np.arange(n), np.diff(wide[0]))
+    keep = np.linalg.norm(x[centre] - x[wide[1]], axis=1) / H < 2.0
+    exact = (np.concatenate([[0], np.cumsum(np.bincount(centre[keep], minlength=n))]), wide[1][keep])
+    assert wide[1].size > 2 * exact[1].size
+    rho_w = ops.summation_density(x, mass, n, *wide, H, norm)
+    rho_e = ops.summation_density(x, mass, n, *exact, H, norm)
+    assert np.array_equal(rho_w, rho_e)
+    du_w, dr_w = ops.velocity_and_position_divergence(x, u, rho_w, mass, mass / RHO0, n, *wide, H, norm)
+    du_e, dr_e = ops.velocity_and_position_divergence(x, u, rho_e, mass, mass / RHO0, n, *exact, H, norm)
+    assert np.array_equal(du_w, du_e) and np.array_equal(dr_w, dr_e)
+    skip = np.zeros(n, np.bool_)
+    s_w, g_w, c_w = ops.support_moments(x, mass / RHO0, skip, n, *wide, H, norm)
+    s_e, g_e, c_e = ops.support_moments(x, mass / RHO0, skip, n, *exact, H, norm)
+    assert np.array_equal(s_w, s_e) and np.array_equal(g_w, g_e) and np.array_equal(c_w, c_e)
+    # and no pair within 2h was dropped: the neighbour counts within 2h are numpy's
+    assert np.array_equal(c_w, np.bincount(centre[keep], minlength=n))
