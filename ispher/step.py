@@ -465,6 +465,7 @@ class ISPHStep:
         t0 = self.timer.add("operators", t0)
 
         # 3. PPE: M p = -V source on the fluid and wet wall particles that are not Dirichlet
+        self.last_system = None  # the last step's matrix goes before this one's is built (memory peak)
         dirichlet = sf["dirichlet"].copy()
         # the matrix does not depend on the source; its pass also gives the hydrostatic field's Laplacian
         p_hyd = rho0 * (x_star[:nc] @ self.g) if self.WELL_BALANCED else None
