@@ -8,7 +8,10 @@ seconds of simulated time: steps, wall time, the resident set size now and its p
 (``getrusage``), and the memory the run holds by design in its in-memory probe and
 diagnostic histories (``Simulation.series`` / ``.diag``, kept for summary.json and the
 checkpoint; they grow by one sample per step). The verdict compares the growth of the
-RSS after the first interval with what those histories explain, and checks the peak stays put.
+RSS after the first interval with what those histories explain, and checks that the peak rises no
+more than the resident set itself (a step's transient arrays do not grow with time in a tank at rest).
+Until session 13 the peak was set before the first step, by the ghost-table quadrature (180 MiB), and
+the check was that it stayed put; that quadrature is now summed row by row and the peak follows the RSS.
 """
 from __future__ import annotations
 
@@ -81,9 +84,8 @@ def main() -> int:
         growth = rss2 - rss1
         print(f"RSS {rss1:.1f} MiB at t = {t1:.1f} s, {rss2:.1f} MiB at t = {t2:.1f} s: {growth:+.1f} MiB over "
               f"{n2 - n1} steps ({1024 * growth / max(n2 - n1, 1):.2f} KiB/step), of which the in-memory histories "
-              f"{hist2 - hist1:.2f} MiB; peak RSS {peak1:.1f} -> {peak2:.1f} MiB (the peak is set before the first "
-              "step: imports, JIT cache, set-up)")
-        leak = growth > 2.0 * (hist2 - hist1) + 5.0 or peak2 > peak1 + 5.0
+              f"{hist2 - hist1:.2f} MiB; peak RSS {peak1:.1f} -> {peak2:.1f} MiB")
+        leak = growth > 2.0 * (hist2 - hist1) + 5.0 or peak2 - peak1 > max(growth, 0.0) + 5.0
         print("verdict: " + ("peak RSS grows with simulated time beyond the histories: a leak" if leak else
                              "memory does not grow with simulated time (beyond the histories kept by design)"))
     if tmp is not None:

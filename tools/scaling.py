@@ -15,6 +15,9 @@ file says. Each spacing runs in its own process, so that each has its own memory
 - *step*: the wall time of the run's steps (the phases of ``summary.json`` without the particle
   build), over the steps; per particle-step over all particles (fluid and boundary).
 
+``--repeat N`` runs each spacing N times (alternating over the spacings, so that a slow spell of a shared
+machine falls on all of them) and keeps the median of the step times and the largest memory peak.
+
 Prints a table (markdown with ``--markdown``): particles, steps, ms/step, microseconds per
 particle-step and its ratio to the D0 = 0.004 m row, and the peak above the baseline in MiB and
 in kB per particle (issue 3: cost per particle-step at D0 = 0.001 m within 1.5x of that at
@@ -125,6 +128,15 @@ def spawn(args, env=None):
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
+def combined(runs):
+    """One row from repeated runs of a spacing: the median step time, the largest memory peak."""
+    mid = sorted(runs, key=lambda r: r["ms_per_step"])[(len(runs) - 1) // 2]
+    worst = max(runs, key=lambda r: r["above_mib"])
+    return dict(mid, above_mib=worst["above_mib"], kb_per_particle=worst["kb_per_particle"],
+                baseline_mib=worst["baseline_mib"], peak_mib=worst["peak_mib"], repeats=len(runs),
+                ms_per_step_all=[r["ms_per_step"] for r in runs])
+
+
 def table(rows, markdown):
     ref = next((r for r in rows if abs(r["spacing"] - 0.004) < 1e-12), rows[0])
     head = ["D0 (m)", "particles (fluid + boundary)", "steps", "ms/step", "us per particle-step",
@@ -155,6 +167,7 @@ def main():
     ap.add_argument("--spacings", default="0.008,0.004,0.002,0.001")
     ap.add_argument("--end", type=float, default=0.03)
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--repeat", type=int, default=1, help="runs per spacing (median time, largest peak)")
     ap.add_argument("--markdown", action="store_true")
     ap.add_argument("--save", help="write the rows as JSON")
     ap.add_argument("--startup", action="store_true")
@@ -184,12 +197,15 @@ def main():
         print(f"cold compile: about {compile_s:.0f} s (cold run minus warm run; the cold cache "
               f"is a new NUMBA_CACHE_DIR)")
         return
-    rows = []
-    for spacing in (float(s) for s in args.spacings.split(",")):
-        rows.append(spawn([args.case, "--child-scaling", str(spacing), "--end", str(args.end)] + passed))
-        r = rows[-1]
-        print(f"D0 = {spacing:g} m: {r['n_fluid'] + r['n_boundary']} particles, {r['n_steps']} steps, "
-              f"{r['ms_per_step']:.1f} ms/step, peak +{r['above_mib']:.0f} MiB", flush=True)
+    spacings = [float(s) for s in args.spacings.split(",")]
+    runs = {d: [] for d in spacings}
+    for _ in range(max(args.repeat, 1)):
+        for spacing in spacings:
+            r = spawn([args.case, "--child-scaling", str(spacing), "--end", str(args.end)] + passed)
+            runs[spacing].append(r)
+            print(f"D0 = {spacing:g} m: {r['n_fluid'] + r['n_boundary']} particles, {r['n_steps']} steps, "
+                  f"{r['ms_per_step']:.1f} ms/step, peak +{r['above_mib']:.0f} MiB", flush=True)
+    rows = [combined(runs[d]) for d in spacings]
     table(rows, args.markdown)
     if args.save:
         Path(args.save).write_text(json.dumps(rows, indent=1))
