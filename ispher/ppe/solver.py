@@ -162,7 +162,8 @@ class PPESolver:
 
     def _setup(self, A):
         # the old hierarchy (pyamg's, its compiled copy and its matrix) is let go before the new one is
-        # built: pyamg's set-up is the run's memory peak, and it then holds one hierarchy, not two
+        # built, so that the set-up never holds two (measured: 2.24 -> 2.01 kB per particle at the peak,
+        # D0 = 0.002 m dam break, tools/scaling.py)
         self._ml = self._M = self._A_setup = None
         self._ml = build_hierarchy(A, self.preconditioner)
         self._M = Preconditioner(self._ml)
