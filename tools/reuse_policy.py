@@ -75,8 +75,8 @@ def main():
             print(f"reuse {int(k):3d} tol {float(tol):g}{f' member {member}' if args.ensemble else ''}: {n} steps, "
                   f"{1000 * wall / n:.1f} ms/step (set-up {1000 * tm['amg_setup'] / n:.1f}, CG "
                   f"{1000 * tm['cg_solve'] / n:.1f}), PCG it {s['ppe_iterations_mean']:.2f}, set-ups "
-                  f"{'every step' if int(k) <= 1 else sim.stepper.solver.setups}; A raw peak {pp:.0f} Pa at {tp:.4f} s, 5 ms mean {p5:.0f} Pa at "
-                  f"{t5:.4f} s, impulse {imp:.2f} Pa s", flush=True)
+                  f"{'every step' if int(k) <= 1 else sim.stepper.solver.setups}; A raw peak {pp:.0f} Pa at "
+                  f"{tp:.4f} s, 5 ms mean {p5:.0f} Pa at {t5:.4f} s, impulse {imp:.2f} Pa s", flush=True)
     if args.ensemble > 1:
         ensemble_report(stats, args.ensemble)
 

@@ -38,14 +38,11 @@ import threading
 import time
 from pathlib import Path
 
+from memory_check import rss_now_mib as rss_mib, rss_peak_mib  # tools/ is this script's folder
+
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_CASE = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
 STEP_PHASES = ("neighbours", "operators", "ppe_assembly", "amg_setup", "cg_solve", "probes", "output")
-
-
-def rss_mib() -> float:
-    with open("/proc/self/statm") as fh:
-        return int(fh.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 2**20
 
 
 class PeakSampler(threading.Thread):
@@ -69,8 +66,6 @@ class PeakSampler(threading.Thread):
 
 def child_scaling(case_path, spacing, end, sets):
     """One spacing, in this process: the figures as a dict."""
-    import resource
-
     from ispher.case import load_case
     from ispher.simulation import Simulation
 
@@ -78,7 +73,7 @@ def child_scaling(case_path, spacing, end, sets):
         warm = load_case(case_path, overrides=sets + ["particles.spacing=0.02", "time.end=0.002"])
         Simulation(warm, out_dir=Path(tmp) / "warm", progress=False).run()
         baseline = rss_mib()
-        maxrss_before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        maxrss_before = rss_peak_mib()
         sampler = PeakSampler()
         sampler.start()
         case = load_case(case_path, overrides=sets + [f"particles.spacing={spacing}", f"time.end={end}"])
@@ -86,7 +81,7 @@ def child_scaling(case_path, spacing, end, sets):
         res = Simulation(case, out_dir=Path(tmp) / "run", progress=False).run()
         wall = time.perf_counter() - t0
         peak = sampler.stop()
-    maxrss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    maxrss = rss_peak_mib()
     if maxrss > maxrss_before:  # the run set the process's peak: getrusage saw every page
         peak = max(peak, maxrss)
     s = res.summary
