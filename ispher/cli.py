@@ -301,6 +301,61 @@ def study(case_file, variations, reference, window, smooth, jobs, out_dir, sched
 
 
 @main.command()
+@click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path))
+@click.option("--members", type=int, required=True, metavar="N",
+              help="How many runs (at least 2): particles.jitter_seed = 0 .. N-1.")
+@click.option("--jitter", type=float, default=1e-6, show_default=True, metavar="D0_FRACTION",
+              help="The members' random start offset (particles.jitter), a fraction of D0.")
+@click.option("--window", "windows", multiple=True, metavar="T0:T1",
+              help="A time window (s) whose peaks are reported (repeatable; default: the whole record).")
+@click.option("--smooth", default=None, metavar="SECONDS",
+              help="A centred running mean over SECONDS applied to each member's series first (e.g. 0.005).")
+@_jobs_option
+@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+              help="Ensemble directory (default: out/<case stem>_ensemble); one folder per member.")
+@_scheduler_option
+@_set_option
+@_keep_failed_option
+@click.option("--quiet", is_flag=True, help="No progress display.")
+def ensemble(case_file, members, jitter, windows, smooth, jobs, out_dir, scheduler, overrides, keep_failed, quiet):
+    """Run CASE_FILE N times from starts particles.jitter x D0 apart; write the members' mean and spread.
+
+    For chaotic quantities such as an impact peak, which a single run gives only as one draw: writes
+    DIR/ensemble.csv (t at every member's samples, then <probe>_mean and <probe>_sd), DIR/ensemble.json (per
+    probe and window: the peak of the ensemble mean, its time, their bootstrap standard errors, and
+    the mean and standard deviation of the members' own peaks) and DIR/ensemble.png. The members run
+    as a sweep (skip-complete: run again with another --window or --smooth to re-measure). Exit 1 if
+    a member failed (the statistics use those that did not, if at least two).
+    """
+    from .study.ensemble import run_ensemble
+
+    out_dir = out_dir or Path("out") / f"{case_file.stem}_ensemble"
+    result = _many_runs("ensemble", f"run the same command again to run only the members not complete in {out_dir}.",
+                        lambda: run_ensemble(case_file, members=members, jitter=jitter, out_dir=out_dir,
+                                             windows=windows, smooth=smooth, base_overrides=overrides, jobs=jobs,
+                                             scheduler=scheduler, progress=not quiet,
+                                             command="ispher " + " ".join(sys.argv[1:]), keep_failed=keep_failed))
+    for member, reason in result.failed:
+        click.echo(f"  failed: {member}: {reason}", err=True)
+    if result.json_path is None:
+        click.echo(f"ispher: {len(result.ok)} of {members} members finished; no statistics (at least 2 needed)",
+                   err=True)
+        sys.exit(EXIT_FAILED)
+    smoothed = f", {1000 * result.stats['smooth_s']:g} ms running mean" if result.stats["smooth_s"] else ""
+    click.echo(f"{len(result.ok)} of {members} members (jitter {jitter:g} D0{smoothed}); peak of the ensemble mean "
+               "+- bootstrap SE | members' own peaks, mean +- SD:")
+    for name, rows in result.stats["probes"].items():
+        for r in rows:
+            win = f" in {r['window'][0]:g}-{r['window'][1]:g} s" if r["window"] else ""
+            click.echo(f"  {name}{win}: {r['peak_of_mean']:.6g} +- {r['peak_of_mean_se']:.3g} at "
+                       f"{r['time_of_peak']:.6g} +- {r['time_of_peak_se']:.2g} s | {r['members_peak_mean']:.6g} +- "
+                       f"{r['members_peak_sd']:.3g} at {r['members_time_mean']:.6g} +- {r['members_time_sd']:.2g} s")
+    click.echo(f"{result.csv_path}, {result.json_path}, {result.plot_path}")
+    if result.failed:
+        sys.exit(EXIT_FAILED)
+
+
+@main.command()
 @click.argument("run_dir", type=click.Path(file_okay=False, path_type=Path))
 def plot(run_dir):
     """PNGs of RUN_DIR's probe histories (with the case's reference data) and of E_den / E_div,

@@ -140,3 +140,23 @@ def test_probe_sensor_face_averages_the_wall_particles_within_its_radius(make_ta
     assert np.allclose(xs[:, 0], 0.4 + 0.5 * d0)
     assert sorted(np.round(xs[:, 1], 6)) == [0.035, 0.045, 0.055, 0.065]
     assert np.allclose(face.weight, 0.25)
+
+
+def test_jitter_displaces_only_the_fluid_within_its_bound_and_the_seed_reproduces_it(make_tank):
+    """particles.jitter: an ensemble member's start. Fluid particles move by at most jitter x D0
+    per coordinate, walls and dummies not at all; the same seed gives the same start, another
+    seed another one, and jitter 0 (the default) the exact lattice."""
+    d0, amp = 0.02, 0.01
+    lattice, _ = build(make_tank(d0=d0))
+    first, _ = build(make_tank(d0=d0, particles={"spacing": d0, "jitter": amp, "jitter_seed": 3}))
+    again, _ = build(make_tank(d0=d0, particles={"spacing": d0, "jitter": amp, "jitter_seed": 3}))
+    other, _ = build(make_tank(d0=d0, particles={"spacing": d0, "jitter": amp, "jitter_seed": 4}))
+    nf = lattice.n_fluid
+    assert first.n_fluid == nf and len(first.x) == len(lattice.x)
+    shift = first.x[:nf] - lattice.x[:nf]
+    assert np.abs(shift).max() <= amp * d0 and np.abs(shift).max() > 0.9 * amp * d0
+    assert abs(shift.mean()) < 0.05 * amp * d0  # uniform in [-1, 1]: no drift of the block
+    assert np.array_equal(first.x[nf:], lattice.x[nf:])
+    assert np.array_equal(first.x, again.x)
+    assert not np.array_equal(first.x[:nf], other.x[:nf])
+    assert np.array_equal(build(make_tank(d0=d0, particles={"spacing": d0, "jitter": 0.0}))[0].x, lattice.x)

@@ -12,7 +12,7 @@ invocation share the machine's state; the probe figures do not depend on it.
 The impact at A is chaotic: any change of the step sequence moves its peak by tens of per cent
 (docs/performance.md), so one run per policy cannot show a 1 % effect. ``--ensemble N`` runs
 each policy N times, member ``m`` with its fluid particles displaced at start by a random
-``1e-6 D0`` (seed ``m``, the same seeds for every policy), and prints for each policy the
+``1e-6 D0`` (``particles.jitter = 1e-6``, ``particles.jitter_seed = m``: the same seeds for every policy), and prints for each policy the
 members' mean and standard deviation of the peaks, their times and the impulse, and the
 difference of each policy's mean from the first policy's, with its standard error
 ``sqrt(s1^2/N + s2^2/N)``: a systematic effect of the policy shows as a difference of several
@@ -31,6 +31,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
 from _refdata import peak, running_mean  # noqa: E402  (tools/ is on the path)
 from step_stability import set_step_attribute  # noqa: E402
+
+#: the ensemble members' start offset, in D0 (particles.jitter)
+JITTER = 1e-6
 
 
 def main():
@@ -55,12 +58,9 @@ def main():
     for pol in policies:
         k, tol = pol.split(":")
         for member in range(max(args.ensemble, 1)):
-            sim = Simulation(load_case(case_path, overrides=base + [f"ppe.amg_reuse_steps={k}", f"ppe.tol={tol}"]),
-                             progress=False)
-            if args.ensemble:
-                P = sim.particles
-                rng = np.random.default_rng(member)
-                P.x[:P.n_fluid] += 1e-6 * float(args.spacing) * rng.uniform(-1.0, 1.0, (P.n_fluid, 2))
+            start = [f"particles.jitter={JITTER}", f"particles.jitter_seed={member}"] if args.ensemble else []
+            sim = Simulation(load_case(case_path, overrides=base + start + [f"ppe.amg_reuse_steps={k}",
+                                                                               f"ppe.tol={tol}"]), progress=False)
             t0 = time.perf_counter()
             s = sim.run().summary
             wall = time.perf_counter() - t0

@@ -9,6 +9,17 @@ interpolation) and A_face (a 10 mm sensor face, an assumption), each raw (one st
 as a 5 ms running mean (the experiment's sampling is not stated; ISPH impact pressure
 has single-step spikes), max E_den, and writes ``pressure_A.png``. The reference
 numbers are the thesis's (experiment read from its text); nothing here is fitted to them.
+
+    python tools/validate_dam_break.py --ensemble 8 [--end 1.0] [--jitter 1e-6] [--out DIR] [--no-run]
+
+The experiment's curve is "the mean value of eight time series of repeatedly measured pressure
+data" (thesis 4.2), and the impact at A is chaotic (docs/performance.md, session 13): a single
+run is one draw. ``--ensemble N`` runs ``ispher ensemble`` (N members that differ only in their
+start, ``particles.jitter`` x D0 with ``particles.jitter_seed`` = 0 .. N-1, without particle
+output; complete members are skipped) and reports the peaks *of the ensemble-mean series*, as
+the experiment's are, raw and after a 5 ms running mean of each member, with their bootstrap
+standard errors, beside the mean and spread of the members' own peaks (ispher.study.ensemble).
+It writes ``pressure_A_ensemble.png``.
 """
 import argparse
 import json
@@ -18,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from _refdata import ROOT, peak, running_mean
+from _refdata import ROOT, peak, pyplot, read_columns, running_mean, sweep_members
 
 REF = {  # thesis 4.2 (CASES.md §1)
     "exp_first": (0.348, 1576.90), "thesis_first": (0.347, 1668.23), "khayyer_first": (0.345, 1762.19),
@@ -31,7 +42,12 @@ def main():
     ap.add_argument("--out", default=str(ROOT / "out" / "validate_hk"))
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--no-run", action="store_true", help="only analyse an existing --out")
+    ap.add_argument("--ensemble", type=int, default=0, help="N >= 2 members started particles.jitter apart")
+    ap.add_argument("--jitter", type=float, default=1e-6, help="the members' start offset, in D0 (default 1e-6)")
+    ap.add_argument("--end", type=float, default=None, help="time.end of the members (default: the case's)")
     args = ap.parse_args()
+    if args.ensemble:
+        return ensemble(args)
     out = Path(args.out)
     if not args.no_run:
         cmd = [sys.executable, "-m", "ispher", "run", str(ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"),
@@ -58,15 +74,16 @@ def main():
           f"{REF['thesis_second'][0]} s")
     print(f"E_den_max {s['E_den_max']:.4f} (thesis {REF['thesis_E_den_max']}); wall crossings {s['wall_crossings']}, "
           f"wall contacts {s.get('wall_contacts')}")
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, ax = plt.subplots(figsize=(8, 4))
+    fig, ax = pyplot().subplots(figsize=(8, 4))
     ax.plot(t, p, lw=0.5, color="0.6", label=f"ispher A, raw (alpha = {s.get('alpha')})")
     ax.plot(t, running_mean(t, p, 0.005), lw=1.0, label="ispher A, 5 ms mean")
     if "A_face" in data.dtype.names:
         ax.plot(t, running_mean(t, data["A_face"], 0.005), lw=1.0, label="ispher A_face (10 mm), 5 ms mean")
+    finish_plot(fig, ax, out / "pressure_A.png")
+
+
+def finish_plot(fig, ax, path):
+    """The reference points, labels and grid; write ``path``."""
     for key, mk in (("exp_first", "ko"), ("exp_second", "ko"), ("thesis_first", "r^"), ("thesis_second", "r^"),
                     ("khayyer_first", "gs")):
         ax.plot(*REF[key], mk, label=key.replace("_", " "))
@@ -76,9 +93,65 @@ def main():
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(out / "pressure_A.png", dpi=120)
-    print(f"wrote {out / 'pressure_A.png'}")
+    fig.savefig(path, dpi=120)
+    print(f"wrote {path}")
 
+
+#: (name, window, reference) of the peaks, as in the single-run report
+WINDOWS = (("first", (0.25, 0.5), "exp_first"), ("second", (0.6, 0.9), "exp_second"))
+SMOOTH = 0.005
+
+
+def ensemble(args):
+    """Run (unless --no-run) ``ispher ensemble`` and compare its peaks of the ensemble mean, raw and as a
+    5 ms running mean, with the experiment's (itself the mean of eight measured series)."""
+    from ispher.study.ensemble import analyse_ensemble
+
+    n = args.ensemble
+    out = Path(args.out if args.out != str(ROOT / "out" / "validate_hk") else ROOT / "out" / "validate_hk_ensemble")
+    case = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
+    sets = ["output.format=none", *args.set] + ([f"time.end={args.end}"] if args.end is not None else [])
+    windows = [f"{lo}:{hi}" for _, (lo, hi), _ in WINDOWS]
+    if not args.no_run:
+        cmd = [sys.executable, "-m", "ispher", "ensemble", str(case), "--members", str(n), "--jitter", str(args.jitter),
+               "--jobs", "1", "--out", str(out), "--quiet"] + [x for w in windows for x in ("--window", w)]
+        cmd += [x for v in sets for x in ("--set", v)]
+        print("$", " ".join(cmd[1:]), flush=True)
+        print(f"ensemble exit status {subprocess.run(cmd, cwd=ROOT, check=False).returncode}")
+    rows = [(row, folder) for row, folder in sweep_members(out) if row["status"] == "ok"]
+    if len(rows) < 2:
+        raise SystemExit(f"{out}: fewer than two members finished (run without --no-run)")
+    folders = [folder for _, folder in rows]
+    summaries = [json.loads((f / "summary.json").read_text()) for f in folders]
+    steps = [s["n_steps"] for s in summaries]
+    print(f"{len(folders)} of {n} members ok; steps {min(steps)}-{max(steps)}, wall {np.mean([s['wall_time_s'] for s in summaries]):.0f} s "
+          f"each (mean); E_den_max {np.mean([s['E_den_max'] for s in summaries]):.4f}; wall crossings "
+          f"{sum(s['wall_crossings'] for s in summaries)}")
+    t_end = min(s["t_end"] for s in summaries)
+    wins = [(lo, hi) for _, (lo, hi), _ in WINDOWS if lo < t_end]
+    fig, ax = pyplot().subplots(figsize=(8, 4))
+    for label, width, sub in (("raw", None, out / "analysis_raw"), ("5 ms mean", SMOOTH, out / "analysis_5ms")):
+        sub.mkdir(exist_ok=True)
+        stats, csv_path, _, _ = analyse_ensemble(sub, folders, windows=wins, smooth=width, plot=False)
+        for name, per_window in stats["probes"].items():
+            for (which, (lo, hi), ref), st in zip(WINDOWS, per_window):
+                e_t, e_p = REF[ref]
+                v, se = st["peak_of_mean"], st["peak_of_mean_se"]
+                print(f"{name:6s} {label:9s} {which:6s} peak of the ensemble mean {v:7.0f} +- {se:4.0f} Pa "
+                      f"({100 * (v - e_p) / e_p:+6.1f} +- {100 * se / e_p:.1f} %) at {st['time_of_peak']:.4f} +- "
+                      f"{st['time_of_peak_se']:.4f} s ({st['time_of_peak'] - e_t:+.4f} s) | members' own peaks "
+                      f"{st['members_peak_mean']:7.0f} +- {st['members_peak_sd']:4.0f} Pa (SD) at "
+                      f"{st['members_time_mean']:.4f} +- {st['members_time_sd']:.4f} s"
+                      + (f" (window cut at {t_end:.3f} s)" if t_end < hi else ""))
+        table = read_columns(csv_path)
+        ax.plot(table["t"], table["A_mean"], lw=0.6 if width is None else 1.4, color="0.45" if width is None else "C0",
+                label=f"ispher A, mean of {len(folders)} members, {label}")
+        if width is not None:
+            ax.fill_between(table["t"], table["A_mean"] - table["A_sd"], table["A_mean"] + table["A_sd"], color="C0",
+                            alpha=0.2, lw=0, label="+- 1 SD of the members (5 ms mean)")
+    print(f"reference: exp first {REF['exp_first'][1]} Pa at {REF['exp_first'][0]} s (mean of 8 measured series), "
+          f"second {REF['exp_second'][1]} Pa at {REF['exp_second'][0]} s; thesis ISPH first {REF['thesis_first'][1]} Pa")
+    finish_plot(fig, ax, out / "pressure_A_ensemble.png")
 
 if __name__ == "__main__":
     main()

@@ -109,6 +109,9 @@ def build(case) -> tuple[Particles, Scene]:
         raise GeometryError("geometry.fluid_blocks: every fluid particle lies behind or on a wall; "
                             "fluid must lie on the fluid (left) side of the walls")
 
+    if case.particles.jitter > 0.0:  # an ensemble member's start (schema: particles.jitter)
+        rng = np.random.default_rng(case.particles.jitter_seed)
+        xf = xf + case.particles.jitter * d0 * rng.uniform(-1.0, 1.0, xf.shape)
     nf, nw, nd = len(xf), len(walls.x_wall), len(walls.x_dummy)
     x = np.concatenate([xf, walls.x_wall, walls.x_dummy])
     n = len(x)

@@ -4,6 +4,7 @@
 - :mod:`.pareto`    the Pareto front of (wall time, error)
 - :mod:`.report`    ``study.csv`` and ``study.png``
 - :mod:`.driver`    ``run_study``: the whole ``ispher study`` command (the members run as a sweep)
+- :mod:`.ensemble`  ``run_ensemble``: ``ispher ensemble``, runs started 1e-6 D0 apart and the peak of their mean
 
 Nothing heavy is imported here.
 """
