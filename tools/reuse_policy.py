@@ -54,7 +54,7 @@ def main():
     case_path = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
     base = ["output.format=none", f"time.end={args.end}", f"particles.spacing={args.spacing}"]
     Simulation(load_case(case_path, overrides=base + ["time.end=0.002"]), progress=False).run()
-    stats = {}
+    stats, records = {}, {}
     for pol in policies:
         k, tol = pol.split(":")
         for member in range(max(args.ensemble, 1)):
@@ -72,6 +72,7 @@ def main():
             imp = float(np.trapezoid(a[win], t[win]))
             stats.setdefault(pol, []).append((pp, tp, p5, t5, imp, 1000 * wall / n, s["ppe_iterations_mean"],
                                               s["E_den_max"], s["E_div_max"]))
+            records.setdefault(pol, []).append((t, a))
             print(f"reuse {int(k):3d} tol {float(tol):g}{f' member {member}' if args.ensemble else ''}: {n} steps, "
                   f"{1000 * wall / n:.1f} ms/step (set-up {1000 * tm['amg_setup'] / n:.1f}, CG "
                   f"{1000 * tm['cg_solve'] / n:.1f}), PCG it {s['ppe_iterations_mean']:.2f}, set-ups "
@@ -79,6 +80,7 @@ def main():
                   f"{tp:.4f} s, 5 ms mean {p5:.0f} Pa at {t5:.4f} s, impulse {imp:.2f} Pa s", flush=True)
     if args.ensemble > 1:
         ensemble_report(stats, args.ensemble)
+        mean_series_report(records)
 
 
 def ensemble_report(stats, n):
@@ -101,6 +103,24 @@ def ensemble_report(stats, n):
                 cell += f" (diff {d:+.4g} +- {se:.3g}, {100 * d / ref.mean():+.1f} +- {100 * se / abs(ref.mean()):.1f} %)"
             cells.append(cell)
         print(f"  {name:22s} " + "; ".join(cells))
+
+def mean_series_report(records):
+    """Per policy, the first peak of the members' mean series at A (as the experiment's curve is the mean
+    of eight measured series), raw and after a 5 ms running mean of each member, with bootstrap SEs."""
+    from ispher.study.ensemble import common_grid, peak_statistics
+    from ispher.sweep.measures import running_mean as exact_running_mean
+
+    print("\nfirst peak (0.25-0.5 s) of the ensemble-mean series at A (+- bootstrap standard error)")
+    for pol, runs in records.items():
+        grid = common_grid([t for t, _ in runs])
+        cells = []
+        for label, filt in (("raw", lambda t, a: a), ("5 ms mean", lambda t, a: exact_running_mean(t, a, 0.005))):
+            series = np.array([np.interp(grid, t, filt(t, a)) for t, a in runs])
+            st = peak_statistics(grid, series, (0.25, 0.5))
+            cells.append(f"{label} {st['peak_of_mean']:.0f} +- {st['peak_of_mean_se']:.0f} Pa at "
+                         f"{st['time_of_peak']:.4f} +- {st['time_of_peak_se']:.4f} s")
+        print(f"  {pol}: " + "; ".join(cells))
+
 
 if __name__ == "__main__":
     main()
