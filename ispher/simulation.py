@@ -340,7 +340,8 @@ class Simulation:
                    "alpha_source": case.ppe.alpha_source,
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),
-                   "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0})
+                   "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0,
+                   "numba_threads": _numba_threads()})
         if self.out_dir is not None:
             write_summary(self.out_dir / "summary.json", summary)
         return RunResult(status, reason, summary, self.out_dir)
@@ -409,3 +410,10 @@ class Simulation:
             self.diag[k].append(v)
         if diag_csv is not None:
             diag_csv.write_row(self.t, row)
+
+
+def _numba_threads() -> int:
+    """The numba threads the run's parallel kernels used (summary.json ``numba_threads``)."""
+    import numba
+
+    return int(numba.get_num_threads())

@@ -135,6 +135,22 @@ def sweep_dir(tmp_path_factory):
     return case, out, variations, first
 
 
+def test_the_workers_share_the_cores_out_and_record_their_threads(sweep_dir, tmp_path):
+    """One worker at a time gets every core; two on two cores get one thread each (the fixture's
+    jobs=2 members). summary.json says how many threads a member ran on."""
+    from ispher.sweep.runner import worker_threads
+
+    assert worker_threads(1, 2) == 2 and worker_threads(2, 2) == 1 and worker_threads(3, 2) == 1
+    assert worker_threads(2, 8) == 4 and worker_threads(1, None) >= 1
+    case, out, _, _ = sweep_dir
+    for row in read_sweep_csv(out / "sweep.csv"):
+        assert json.loads((out / row["member"] / "summary.json").read_text())["numba_threads"] == 1
+    alone = run_sweep(case, [parse_vary("ppe.alpha=0.5")], out_dir=tmp_path / "alone", jobs=1, progress=False)
+    summary = json.loads((tmp_path / "alone" / alone.rows[0]["member"] / "summary.json").read_text())
+    cap = int(os.environ.get("NUMBA_NUM_THREADS") or 10 ** 6)
+    assert summary["status"] == "ok" and summary["numba_threads"] == min(worker_threads(1), cap)
+
+
 def test_a_failing_member_does_not_lose_the_others(sweep_dir):
     case, out, variations, first = sweep_dir
     rows = read_sweep_csv(out / "sweep.csv")

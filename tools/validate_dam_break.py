@@ -90,7 +90,7 @@ def finish_plot(fig, ax, path):
     ax.set_xlabel("t (s)")
     ax.set_ylabel("pressure at A (Pa)")
     ax.set_ylim(-500, 3000)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="lower center", ncol=2)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

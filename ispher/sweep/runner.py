@@ -42,9 +42,28 @@ class MemberOutcome:
     skipped: bool = False
 
 
+#: numba threads of each member in this worker process (set by the pool's initializer)
+_WORKER_THREADS = 1
+
+
+def _init_worker(threads: int = 1) -> None:
+    """A pool worker's start: its members get ``threads`` numba threads (see :func:`_limit_numba_threads`)."""
+    global _WORKER_THREADS
+    _WORKER_THREADS = max(1, int(threads))
+    _limit_numba_threads()
+
+
+def worker_threads(workers: int, cores: int | None = None) -> int:
+    """The numba threads of each of ``workers`` worker processes on ``cores`` cores: the cores
+    shared out, at least one (2 cores: one member at a time gets both, two get one each)."""
+    return max(1, (cores or os.cpu_count() or 1) // max(1, workers))
+
+
 def _limit_numba_threads() -> None:
-    """One numba thread per member in a worker process: the members are the parallelism (and
-    numba's OpenMP barrier waits ~100x longer when another process holds the other core).
+    """The numba threads of a member in a worker process: the pool's share of the cores
+    (:func:`worker_threads`), one in a Dask worker. The members are the parallelism, and a
+    member must not ask for a core another member holds (numba's OpenMP barrier then waits
+    ~100x longer).
 
     In the calling process itself (an in-process run, e.g. from a test) nothing is changed:
     numba refuses a ``NUMBA_NUM_THREADS`` that differs from the thread pool it launched, so
@@ -52,12 +71,16 @@ def _limit_numba_threads() -> None:
     """
     if multiprocessing.parent_process() is None and not _in_dask_worker():
         return
+    threads = 1 if _in_dask_worker() else _WORKER_THREADS
+    cap = os.environ.get("NUMBA_NUM_THREADS", "")
+    if cap.isdigit() and int(cap) > 0:  # the user's (inherited) limit stands
+        threads = min(threads, int(cap))
     if "numba" in sys.modules:
         import numba
 
-        numba.set_num_threads(1)
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
     else:
-        os.environ["NUMBA_NUM_THREADS"] = "1"
+        os.environ["NUMBA_NUM_THREADS"] = str(threads)
 
 
 def _in_dask_worker() -> bool:
@@ -202,7 +225,7 @@ class LocalPool:
         from concurrent.futures import ProcessPoolExecutor
 
         return ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                                   initializer=_limit_numba_threads)
+                                   initializer=_init_worker, initargs=(worker_threads(n),))
 
     def __enter__(self):
         if self._pool is None:
