@@ -44,6 +44,23 @@ _set_option = click.option("--set", "overrides", multiple=True, metavar="KEY=VAL
                            help="Override a case key, dotted (repeatable): --set ppe.alpha=0.3 --set time.end=0.5")
 
 
+def _member_run_options(kind: str):
+    """The options every command that runs members as a sweep takes (sweep, study, ensemble): --jobs,
+    --out (default out/<case stem>_<kind>), --scheduler, --set, --keep-failed and --quiet."""
+    options = [_jobs_option,
+               click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+                            help=f"{kind.capitalize()} directory (default: out/<case stem>_{kind}); one folder per "
+                                 "member."),
+               _scheduler_option, _set_option, _keep_failed_option,
+               click.option("--quiet", is_flag=True, help="No progress display.")]
+
+    def apply(command):
+        for option in reversed(options):
+            command = option(command)
+        return command
+    return apply
+
+
 @main.command()
 @click.argument("case_file", type=click.Path(dir_okay=False, path_type=Path), required=False)
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
@@ -159,15 +176,9 @@ def _many_runs(kind: str, interrupted: str, run):
 @click.option("--vary", "variations", multiple=True, required=True, metavar="KEY=SPEC",
               help="A case key and its values (repeatable; the sweep is the product): a comma list "
                    "--vary ppe.alpha=0,0.03,1 or a range start:stop:step (stop included) --vary ppe.alpha=0:1:0.05.")
-@_jobs_option
-@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="Sweep directory (default: out/<case stem>_sweep); one folder per member.")
-@_scheduler_option
 @click.option("--metric", default=None, metavar="PROBE:max",
               help="What sweep.png plots against the first varied key (default: the first probe's max).")
-@_set_option
-@_keep_failed_option
-@click.option("--quiet", is_flag=True, help="No progress display.")
+@_member_run_options("sweep")
 def sweep(case_file, variations, jobs, out_dir, scheduler, metric, overrides, keep_failed, quiet):
     """Run CASE_FILE for every combination of the --vary values; write DIR/sweep.csv and DIR/sweep.png.
 
@@ -260,13 +271,7 @@ def calibrate(case_file, target, key, value_range, tol, xtol, max_runs, jobs, ou
 @click.option("--window", default=None, metavar="T0:T1", help="Measure only inside this time window (s).")
 @click.option("--smooth", default=None, metavar="SECONDS",
               help="Measure the members' series after a centred running mean over SECONDS (e.g. 0.002).")
-@_jobs_option
-@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="Study directory (default: out/<case stem>_study); one folder per member.")
-@_scheduler_option
-@_set_option
-@_keep_failed_option
-@click.option("--quiet", is_flag=True, help="No progress display.")
+@_member_run_options("study")
 def study(case_file, variations, reference, window, smooth, jobs, out_dir, scheduler, overrides, keep_failed,
           quiet):
     """Run CASE_FILE for every combination of the --vary values, measure each against --reference,
@@ -310,13 +315,7 @@ def study(case_file, variations, reference, window, smooth, jobs, out_dir, sched
               help="A time window (s) whose peaks are reported (repeatable; default: the whole record).")
 @click.option("--smooth", default=None, metavar="SECONDS",
               help="A centred running mean over SECONDS applied to each member's series first (e.g. 0.005).")
-@_jobs_option
-@click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
-              help="Ensemble directory (default: out/<case stem>_ensemble); one folder per member.")
-@_scheduler_option
-@_set_option
-@_keep_failed_option
-@click.option("--quiet", is_flag=True, help="No progress display.")
+@_member_run_options("ensemble")
 def ensemble(case_file, members, jitter, windows, smooth, jobs, out_dir, scheduler, overrides, keep_failed, quiet):
     """Run CASE_FILE N times from starts particles.jitter x D0 apart; write the members' mean and spread.
 
