@@ -111,13 +111,19 @@ def ensemble(args):
     out = Path(args.out if args.out != str(ROOT / "out" / "validate_hk") else ROOT / "out" / "validate_hk_ensemble")
     case = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
     sets = ["output.format=none", *args.set] + ([f"time.end={args.end}"] if args.end is not None else [])
-    windows = [f"{lo}:{hi}" for _, (lo, hi), _ in WINDOWS]
+    from ispher.case import load_case
+
+    end = load_case(case, overrides=sets).time.end
+    windows = [f"{lo}:{hi}" for _, (lo, hi), _ in WINDOWS if lo < end]
     if not args.no_run:
         cmd = [sys.executable, "-m", "ispher", "ensemble", str(case), "--members", str(n), "--jitter", str(args.jitter),
                "--jobs", "1", "--out", str(out), "--quiet"] + [x for w in windows for x in ("--window", w)]
         cmd += [x for v in sets for x in ("--set", v)]
         print("$", " ".join(cmd[1:]), flush=True)
-        print(f"ensemble exit status {subprocess.run(cmd, cwd=ROOT, check=False).returncode}")
+        status = subprocess.run(cmd, cwd=ROOT, check=False).returncode
+        print(f"ensemble exit status {status}")
+        if status == 2:
+            raise SystemExit("bad input: nothing ran")
     rows = [(row, folder) for row, folder in sweep_members(out) if row["status"] == "ok"]
     if len(rows) < 2:
         raise SystemExit(f"{out}: fewer than two members finished (run without --no-run)")
