@@ -346,6 +346,9 @@ def ensemble(case_file, members, jitter, windows, smooth, jobs, out_dir, schedul
     for name, rows in result.stats["probes"].items():
         for r in rows:
             win = f" in {r['window'][0]:g}-{r['window'][1]:g} s" if r["window"] else ""
+            if r["peak_of_mean"] is None:
+                click.echo(f"  {name}{win}: no sample in the window")
+                continue
             click.echo(f"  {name}{win}: {r['peak_of_mean']:.6g} +- {r['peak_of_mean_se']:.3g} at "
                        f"{r['time_of_peak']:.6g} +- {r['time_of_peak_se']:.2g} s | {r['members_peak_mean']:.6g} +- "
                        f"{r['members_peak_sd']:.3g} at {r['members_time_mean']:.6g} +- {r['members_time_sd']:.2g} s")

@@ -32,6 +32,7 @@ def test_the_peak_of_the_mean_of_pulses_apart_in_time_is_lower_than_their_own_pe
     assert 0.01 < st["peak_of_mean_se"] < 1.0 - np.exp(-0.5 * (d / s) ** 2)
     # a window keeps the peak inside it
     assert st["window"] is None and peak_statistics(grid, pulses, (0.01, 0.05))["time_of_peak"] >= 0.01
+    assert peak_statistics(grid, pulses, (0.2, 0.3))["peak_of_mean"] is None  # past the record
 
 
 def test_identical_members_have_no_spread():

@@ -65,7 +65,12 @@ def peak_statistics(grid: np.ndarray, series: np.ndarray, window: tuple[float, f
     estimate, biased low for few members); the members' own peaks' mean and standard deviation."""
     series = np.asarray(series, float)
     n = len(series)
-    value, time = peak_in_window(grid, series.mean(axis=0), window=window)
+    found = peak_in_window(grid, series.mean(axis=0), window=window)
+    if found is None:  # no sample inside the window
+        return {"window": list(window) if window else None, **{k: None for k in (
+            "peak_of_mean", "peak_of_mean_se", "time_of_peak", "time_of_peak_se", "members_peak_mean",
+            "members_peak_sd", "members_time_mean", "members_time_sd")}}
+    value, time = found
     draws = np.random.default_rng(seed).integers(0, n, (bootstrap, n))
     boot = np.array([peak_in_window(grid, series[d].mean(axis=0), window=window) for d in draws])
     own = np.array([peak_in_window(grid, s, window=window) for s in series])
