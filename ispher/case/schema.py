@@ -142,9 +142,8 @@ class Particles(_Model):
     jitter: Real = _field(
         0.0, "Random start offset of every fluid particle, uniform in [-jitter, +jitter] x D0 in "
         "each coordinate (0: the exact lattice). Runs that differ only in particles.jitter_seed "
-        "are an ensemble: `ispher sweep CASE --set particles.jitter=1e-6 --vary "
-        "particles.jitter_seed=0,1,2,3` measures the spread of a chaotic quantity such as an "
-        "impact peak (tools/validate_dam_break.py --ensemble).", unit="D0", ge=0.0, le=0.25)
+        "are an ensemble (`ispher ensemble CASE --members 8` sets both), whose mean and spread "
+        "measure a chaotic quantity such as an impact peak.", unit="D0", ge=0.0, le=0.25)
     jitter_seed: Integer = _field(
         0, "Seed of the random generator of particles.jitter (numpy's default_rng).", ge=0)
 
