@@ -96,7 +96,9 @@ def test_cli_bad_ensemble_lists_every_problem_exits_2_and_runs_nothing(tmp_path)
     assert r.returncode == 2 and "ispher: invalid ensemble" in r.stderr
     assert "--window 0.3:0.1: expected t0:t1" in r.stderr and "--smooth 9: expected a running-mean width" in r.stderr
     assert not out.exists()
-    r = subprocess.run([sys.executable, "-m", "ispher", "ensemble", str(case), "--members", "1", "--out", str(out)],
+    r = subprocess.run([sys.executable, "-m", "ispher", "ensemble", str(case), "--members", "1", "--jitter", "0",
+                        "--window", "0.3:0.1", "--set", "ppe.alpha=7", "--out", str(out)],
                        capture_output=True, text=True, timeout=120)
     assert r.returncode == 2 and "--members 1: an ensemble needs at least 2 members" in r.stderr
+    assert "--jitter 0: the start offset" in r.stderr and "ppe.alpha = 7: must be <= 1" in r.stderr
     assert not out.exists()

@@ -146,14 +146,17 @@ def run_ensemble(case_file: str | Path, *, members: int, jitter: float = 1e-6, o
     problems = []
     if members < 2:
         problems.append(f"--members {members}: an ensemble needs at least 2 members")
-    if not 0 < jitter <= 0.25:
+    jitter_ok = 0 < jitter <= 0.25
+    if not jitter_ok:
         problems.append(f"--jitter {jitter:g}: the start offset, in D0, must be > 0 and at most 0.25 "
                         "(e.g. 1e-6)")
-    if problems:
-        raise SweepError(problems)
     overrides = [*base_overrides, f"particles.jitter={jitter!r}"]
-    seeds = Variation(SEED_KEY, tuple(range(members)))
-    t_end = min(r.case.time.end for r in resolve_members(case_file, expand([seeds]), base_overrides=overrides))
+    seeds = Variation(SEED_KEY, tuple(range(max(members, 1))))
+    try:  # every member's case, validated before anything runs
+        resolved = resolve_members(case_file, expand([seeds]), base_overrides=overrides if jitter_ok else base_overrides)
+    except SweepError as err:
+        raise SweepError(problems + err.problems) from None
+    t_end = min(r.case.time.end for r in resolved)
     wins = []
     for text in windows:
         try:

@@ -40,7 +40,7 @@ class SweepError(ValueError):
     def __init__(self, problems: Sequence[str]):
         self.problems = list(dict.fromkeys(problems)) or ["invalid sweep"]
         head = self.problems[0] if len(self.problems) == 1 else (
-            f"invalid sweep: {len(self.problems)} problems\n" + "\n".join(f"  - {p}" for p in self.problems))
+            f"{len(self.problems)} problems:\n" + "\n".join(f"  - {p}" for p in self.problems))
         super().__init__(head)
 
 
