@@ -102,11 +102,13 @@ def peak_cell(t: np.ndarray, p: np.ndarray, lo: float, hi: float, *, t_fail: flo
 
 
 def running_mean(t: np.ndarray, p: np.ndarray, width: float) -> np.ndarray:
-    """Centred running mean of ``p`` over ``width`` seconds (samples are not evenly spaced)."""
-    c = np.concatenate([[0.0], np.cumsum(p)])
-    lo = np.searchsorted(t, t - 0.5 * width)
-    hi = np.searchsorted(t, t + 0.5 * width, side="right")
-    return (c[hi] - c[lo]) / np.maximum(hi - lo, 1)
+    """Centred running mean of ``p`` over ``width`` seconds: ispher's own (``ispher.sweep.measures``), exact
+    for the series taken as linear between its uneven samples. Until session 14 the tools took the plain
+    mean of the samples in the window instead; the documented 5 ms peaks move by about 1 % with it (the
+    session-13 dam break's first peak at A: 3080 Pa then, 3046 Pa now)."""
+    from ispher.sweep.measures import running_mean as exact
+
+    return exact(t, p, width)
 
 
 def rms_error(t_ref: np.ndarray, v_ref: np.ndarray, t: np.ndarray, v: np.ndarray) -> tuple[float, int]:

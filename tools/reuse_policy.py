@@ -108,13 +108,12 @@ def mean_series_report(records):
     """Per policy, the first peak of the members' mean series at A (as the experiment's curve is the mean
     of eight measured series), raw and after a 5 ms running mean of each member, with bootstrap SEs."""
     from ispher.study.ensemble import common_grid, peak_statistics
-    from ispher.sweep.measures import running_mean as exact_running_mean
 
     print("\nfirst peak (0.25-0.5 s) of the ensemble-mean series at A (+- bootstrap standard error)")
     for pol, runs in records.items():
         grid = common_grid([t for t, _ in runs])
         cells = []
-        for label, filt in (("raw", lambda t, a: a), ("5 ms mean", lambda t, a: exact_running_mean(t, a, 0.005))):
+        for label, filt in (("raw", lambda t, a: a), ("5 ms mean", lambda t, a: running_mean(t, a, 0.005))):
             series = np.array([np.interp(grid, t, filt(t, a)) for t, a in runs])
             st = peak_statistics(grid, series, (0.25, 0.5))
             cells.append(f"{label} {st['peak_of_mean']:.0f} +- {st['peak_of_mean_se']:.0f} Pa at "
