@@ -78,6 +78,7 @@ def test_a_small_ensemble_writes_the_mean_and_spread_of_its_members(tmp_path):
     stats = json.loads((out / "ensemble.json").read_text())
     peak = stats["probes"]["bottom"][0]
     assert stats["members"] == 3 and peak["window"] == [0.01, 0.05]
+    assert stats["member_folders"] == [r["member"] for r in rows]
     assert 0.01 <= peak["time_of_peak"] <= 0.05
     assert np.isclose(peak["peak_of_mean"], table["bottom_mean"][table["t"] >= 0.01].max(), rtol=1e-8)  # 9 digits
     assert abs(peak["peak_of_mean"] / (1000.0 * 9.81 * 0.4) - 1.0) < 0.1  # the bottom of 0.4 m of water

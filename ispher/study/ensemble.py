@@ -1,4 +1,4 @@
-"""Ensembles: runs of one case that differ only in a 1e-6 D0 start offset, and the statistics of their probes.
+"""Ensembles: runs of one case that differ only in a tiny random start offset, and the statistics of their probes.
 
 A violent impact is chaotic: two runs whose particles start 1e-6 D0 apart give first peaks at a wall
 probe that differ by tens of per cent (docs/performance.md, session 13), as two repeats of a
@@ -96,7 +96,8 @@ def analyse_ensemble(out_dir: str | Path, folders: Sequence[Path], *, windows: S
     for name in probes:
         rows = [running_mean(c["t"], c[name], smooth) if smooth else c[name] for c in columns]
         series[name] = np.array([np.interp(grid, c["t"], r) for c, r in zip(columns, rows)])
-    stats = {"members": len(folders), "smooth_s": smooth, "samples": len(grid), "t_end": float(grid[-1]), "probes": {
+    stats = {"members": len(folders), "member_folders": [Path(f).name for f in folders], "smooth_s": smooth,
+             "samples": len(grid), "t_end": float(grid[-1]), "probes": {
                  name: [peak_statistics(grid, series[name], w) for w in (windows or [None])] for name in probes}}
     csv_path, json_path = out_dir / ENSEMBLE_CSV, out_dir / ENSEMBLE_JSON
     lines = [",".join(["t"] + [f"{p}_{s}" for p in probes for s in ("mean", "sd")])]
