@@ -104,22 +104,21 @@ def ensemble_report(stats, n):
             cells.append(cell)
         print(f"  {name:22s} " + "; ".join(cells))
 
+
 def mean_series_report(records):
     """Per policy, the first peak of the members' mean series at A (as the experiment's curve is the mean
     of eight measured series), raw and after a 5 ms running mean of each member, with bootstrap SEs."""
-    from ispher.study.ensemble import common_grid, peak_statistics
+    from ispher.study.ensemble import ensemble_series, peak_statistics
 
     print("\nfirst peak (0.25-0.5 s) of the ensemble-mean series at A (+- bootstrap standard error)")
     for pol, runs in records.items():
-        grid = common_grid([t for t, _ in runs])
         cells = []
-        for label, filt in (("raw", lambda t, a: a), ("5 ms mean", lambda t, a: running_mean(t, a, 0.005))):
-            series = np.array([np.interp(grid, t, filt(t, a)) for t, a in runs])
-            st = peak_statistics(grid, series, (0.25, 0.5))
+        for label, width in (("raw", None), ("5 ms mean", 0.005)):
+            grid, series = ensemble_series([{"t": t, "A": a} for t, a in runs], smooth=width)
+            st = peak_statistics(grid, series["A"], (0.25, 0.5))
             cells.append(f"{label} {st['peak_of_mean']:.0f} +- {st['peak_of_mean_se']:.0f} Pa at "
                          f"{st['time_of_peak']:.4f} +- {st['time_of_peak_se']:.4f} s")
         print(f"  {pol}: " + "; ".join(cells))
-
 
 if __name__ == "__main__":
     main()

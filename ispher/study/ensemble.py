@@ -12,11 +12,11 @@ is larger: the runs' peaks come at different times).
 - :func:`analyse_ensemble`: the members' probe series on a common time grid, their mean and
   standard deviation (``ensemble.csv``), and per probe and window the peak of the mean with a
   bootstrap standard error beside the members' own peaks (``ensemble.json``), and ``ensemble.png``;
-- :func:`common_grid`, :func:`peak_statistics`: the pieces, on plain arrays.
+- :func:`common_grid`, :func:`ensemble_series`, :func:`peak_statistics`: the pieces, on plain arrays.
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -27,7 +27,7 @@ from ..sweep.members import SweepError, Variation, expand, resolve_members
 from .reference import parse_smooth, parse_window
 
 __all__ = ["ENSEMBLE_CSV", "ENSEMBLE_JSON", "ENSEMBLE_PNG", "EnsembleResult", "analyse_ensemble", "common_grid",
-           "peak_statistics", "run_ensemble"]
+           "ensemble_series", "peak_statistics", "run_ensemble"]
 
 ENSEMBLE_CSV = "ensemble.csv"
 ENSEMBLE_JSON = "ensemble.json"
@@ -80,30 +80,37 @@ def peak_statistics(grid: np.ndarray, series: np.ndarray, window: tuple[float, f
             "members_time_mean": float(own[:, 1].mean()), "members_time_sd": float(own[:, 1].std(ddof=1))}
 
 
+def ensemble_series(columns: Sequence[Mapping[str, np.ndarray]], *, smooth: float | None = None
+                    ) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The members' probe series on :func:`common_grid`: ``columns`` holds each member's ``t`` and probe
+    columns (as ``read_probes_csv`` gives them); returns the grid and, per probe, a members x grid array.
+    ``smooth``: each member's series goes through a centred running mean of that many seconds first."""
+    grid = common_grid([c["t"] for c in columns])
+    series = {}
+    for name in (k for k in columns[0] if k != "t"):
+        rows = [running_mean(c["t"], c[name], smooth) if smooth else c[name] for c in columns]
+        series[name] = np.array([np.interp(grid, c["t"], r) for c, r in zip(columns, rows)])
+    return grid, series
+
+
 def analyse_ensemble(out_dir: str | Path, folders: Sequence[Path], *, windows: Sequence[tuple[float, float]] = (),
                      smooth: float | None = None, plot: bool = True) -> tuple[dict, Path, Path, Path | None]:
     """Statistics of the members in ``folders`` (each with a probes.csv): write ``ensemble.csv`` (t, then
     ``<probe>_mean`` and ``<probe>_sd`` per probe, on :func:`common_grid`), ``ensemble.json`` (per
     probe, per window, or the whole record without one: :func:`peak_statistics`) and ``ensemble.png``.
-    ``smooth``: each member's series goes through a centred running mean of that many seconds first."""
+    ``smooth``: as for :func:`ensemble_series`."""
     from ..io import read_probes_csv, write_json_atomic, write_text_atomic
 
     out_dir = Path(out_dir)
-    columns = [read_probes_csv(Path(f) / "probes.csv") for f in folders]
-    grid = common_grid([c["t"] for c in columns])
-    probes = [k for k in columns[0] if k != "t"]
-    series = {}
-    for name in probes:
-        rows = [running_mean(c["t"], c[name], smooth) if smooth else c[name] for c in columns]
-        series[name] = np.array([np.interp(grid, c["t"], r) for c, r in zip(columns, rows)])
+    grid, series = ensemble_series([read_probes_csv(Path(f) / "probes.csv") for f in folders], smooth=smooth)
     stats = {"members": len(folders), "member_folders": [Path(f).name for f in folders], "smooth_s": smooth,
              "samples": len(grid), "t_end": float(grid[-1]), "probes": {
-                 name: [peak_statistics(grid, series[name], w) for w in (windows or [None])] for name in probes}}
+                 name: [peak_statistics(grid, values, w) for w in (windows or [None])]
+                 for name, values in series.items()}}
     csv_path, json_path = out_dir / ENSEMBLE_CSV, out_dir / ENSEMBLE_JSON
-    lines = [",".join(["t"] + [f"{p}_{s}" for p in probes for s in ("mean", "sd")])]
-    table = np.column_stack([grid] + [f(series[p], axis=0) for p in probes
-                                      for f in (np.mean, lambda a, axis: a.std(axis=axis, ddof=1))])
-    lines += [",".join(f"{v:.9g}" for v in row) for row in table]
+    header = ["t"] + [f"{p}_{s}" for p in series for s in ("mean", "sd")]
+    table = np.column_stack([grid] + [col for v in series.values() for col in (v.mean(axis=0), v.std(axis=0, ddof=1))])
+    lines = [",".join(header)] + [",".join(f"{v:.9g}" for v in row) for row in table]
     write_text_atomic(csv_path, "\n".join(lines) + "\n")
     write_json_atomic(json_path, stats)
     plot_path = _plot(out_dir / ENSEMBLE_PNG, grid, series, smooth) if plot else None
