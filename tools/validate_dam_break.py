@@ -39,7 +39,7 @@ REF = {  # thesis 4.2 (CASES.md §1)
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--out", default=str(ROOT / "out" / "validate_hk"))
+    ap.add_argument("--out", default=None, help="default out/validate_hk (out/validate_hk_ensemble with --ensemble)")
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--no-run", action="store_true", help="only analyse an existing --out")
     ap.add_argument("--ensemble", type=int, default=0, help="N >= 2 members started particles.jitter apart")
@@ -48,7 +48,7 @@ def main():
     args = ap.parse_args()
     if args.ensemble:
         return ensemble(args)
-    out = Path(args.out)
+    out = Path(args.out or ROOT / "out" / "validate_hk")
     if not args.no_run:
         cmd = [sys.executable, "-m", "ispher", "run", str(ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"),
                "--out", str(out)] + [x for s in args.set for x in ("--set", s)]
@@ -105,14 +105,13 @@ SMOOTH = 0.005
 def ensemble(args):
     """Run (unless --no-run) ``ispher ensemble`` and compare its peaks of the ensemble mean, raw and as a
     5 ms running mean, with the experiment's (itself the mean of eight measured series)."""
+    from ispher.case import load_case
     from ispher.study.ensemble import analyse_ensemble
 
     n = args.ensemble
-    out = Path(args.out if args.out != str(ROOT / "out" / "validate_hk") else ROOT / "out" / "validate_hk_ensemble")
+    out = Path(args.out or ROOT / "out" / "validate_hk_ensemble")
     case = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
     sets = ["output.format=none", *args.set] + ([f"time.end={args.end}"] if args.end is not None else [])
-    from ispher.case import load_case
-
     end = load_case(case, overrides=sets).time.end
     windows = [f"{lo}:{hi}" for _, (lo, hi), _ in WINDOWS if lo < end]
     if not args.no_run:

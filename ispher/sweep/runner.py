@@ -69,9 +69,10 @@ def _limit_numba_threads() -> None:
     numba refuses a ``NUMBA_NUM_THREADS`` that differs from the thread pool it launched, so
     setting or later restoring the variable there breaks every parallel kernel after it.
     """
-    if multiprocessing.parent_process() is None and not _in_dask_worker():
+    in_dask = _in_dask_worker()
+    if multiprocessing.parent_process() is None and not in_dask:
         return
-    threads = 1 if _in_dask_worker() else _WORKER_THREADS
+    threads = 1 if in_dask else _WORKER_THREADS
     cap = os.environ.get("NUMBA_NUM_THREADS", "")
     if cap.isdigit() and int(cap) > 0:  # the user's (inherited) limit stands
         threads = min(threads, int(cap))
