@@ -92,3 +92,26 @@ def test_tiny_system_is_its_own_coarsest_level():
     res = solve_ppe(A, b, tol=1e-12)
     assert res.converged
     assert np.allclose(res.p, spla.spsolve(A.tocsc(), b), rtol=1e-10)
+
+
+def test_gauss_seidel_sweep_is_pyamgs_with_a_row_that_has_no_diagonal():
+    """The sweep reads each row's diagonal from the layout split_csr records (no test per entry); a row
+    without a diagonal entry is left as it is, as pyamg's gauss_seidel leaves it."""
+    from pyamg.relaxation.relaxation import gauss_seidel
+
+    A = pyamg.gallery.poisson((6, 6), format="csr").tolil()
+    A[7, 7] = 0.0
+    A = A.tocsr()
+    A.eliminate_zeros()
+    n = A.shape[0]
+    rng = np.random.default_rng(5)
+    b, x0 = rng.standard_normal((2, n))
+    one_block = np.array([0, n], np.int64)
+    ptr, marks, ind, val = multigrid.split_csr(A, one_block)
+    assert marks[7, 0] == -1 and all(ind[marks[i, 0]] == i for i in range(n) if i != 7)
+    ours = x0.copy()
+    multigrid._symmetric_gs(ptr, marks, ind, val, ours, np.zeros(n), b, one_block)
+    theirs = x0.copy()
+    gauss_seidel(A, theirs, b, iterations=1, sweep="symmetric")
+    assert ours[7] == x0[7]
+    assert np.abs(ours - theirs).max() <= 1e-14 * np.abs(theirs).max()

@@ -69,12 +69,11 @@ SUPPORT_MIN = 0.25
 
 
 @jit
-def _pair(x, a, b, h):
-    """``(dx, dy, r)`` of ``r_ab`` and whether b is inside a's kernel support (and not a)."""
-    dx = x[a, 0] - x[b, 0]
-    dy = x[a, 1] - x[b, 1]
+def _distance(dx, dy, h):
+    """``|r_ab|`` of ``r_ab = (dx, dy)`` and whether b is inside a's kernel support (and not a). Scalars
+    only: a compiled helper that takes arrays pays a reference count on each per call, per pair here."""
     r = np.sqrt(dx * dx + dy * dy)
-    return dx, dy, r, 0.0 < r < 2.0 * h
+    return r, 0.0 < r < 2.0 * h
 
 
 @jit_parallel
@@ -92,7 +91,9 @@ def corrected_kernel_factors(x, volume, n_centre, offsets, indices, h, norm):
         b11 = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
-            dx, dy, r, inside = _pair(x, a, b, h)
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r, inside = _distance(dx, dy, h)
             if b >= n_centre or not inside:
                 continue
             f = volume[b] * dwdr_cubic(r, h, norm) / r  # V_b grad_a W = f r_ab
@@ -123,7 +124,9 @@ def corrected_gradient(x, volume, factors, field, n_out, n_centre, offsets, indi
     for a in prange(n_out):
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
-            dx, dy, r, inside = _pair(x, a, b, h)
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r, inside = _distance(dx, dy, h)
             if b >= n_centre or not inside:
                 continue
             f = volume[b] * dwdr_cubic(r, h, norm) / r
@@ -187,7 +190,9 @@ def sps_stress_divergence(x, volume, factors, stress, n_fluid, n_centre, offsets
         ta2 = stress[a, 2]
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
-            dx, dy, r, inside = _pair(x, a, b, h)
+            dx = x[a, 0] - x[b, 0]
+            dy = x[a, 1] - x[b, 1]
+            r, inside = _distance(dx, dy, h)
             if b >= n_centre or not inside:
                 continue
             f = volume[b] * dwdr_cubic(r, h, norm) / r  # V_b grad_a W_ab = f r_ab

@@ -36,25 +36,29 @@ from ..engine.jit import jit, jit_parallel, prange
 from ..engine.kernel import dwdr_cubic
 
 
+# The pair loops call the scalar forms below (no array arguments): a compiled helper that takes arrays
+# pays a reference count on each array per call, which is a cost per pair (measured in the CSR
+# products of ispher.ppe.multigrid, where it doubled the time).
 @jit
-def pair_coefficient(x, volume, a, b, h, norm, eta2, rho0):
-    """``k_ab = -2 V_a V_b F_ab / rho0 >= 0`` of the volume-weighted Shao-Lo Laplacian (0 outside 2h)."""
-    dx = x[a, 0] - x[b, 0]
-    dy = x[a, 1] - x[b, 1]
+def shao_lo_coefficient(dx, dy, va, vb, h, norm, eta2, rho0):
+    """``k_ab = -2 V_a V_b F_ab / rho0 >= 0`` of the volume-weighted Shao-Lo Laplacian for ``r_ab = (dx, dy)``
+    and the volumes ``va``, ``vb`` (0 outside 2h and for ``r_ab = 0``)."""
     r2 = dx * dx + dy * dy
     if r2 >= 4.0 * h * h or r2 <= 0.0:
         return 0.0
     r = np.sqrt(r2)
-    return -2.0 * volume[a] * volume[b] * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
+    return -2.0 * va * vb * (r * dwdr_cubic(r, h, norm)) / (r2 + eta2) / rho0
 
 
 @jit
-def scaled_pair(kab, coef, a, b):
-    """``k_ab`` times the harmonic mean of ``coef[a]``, ``coef[b]`` (unchanged when ``coef`` is empty)."""
-    if coef.shape[0] == 0:
-        return kab
-    ca = coef[a]
-    cb = coef[b]
+def pair_coefficient(x, volume, a, b, h, norm, eta2, rho0):
+    """:func:`shao_lo_coefficient` of the particles ``a``, ``b``."""
+    return shao_lo_coefficient(x[a, 0] - x[b, 0], x[a, 1] - x[b, 1], volume[a], volume[b], h, norm, eta2, rho0)
+
+
+@jit
+def harmonic_scaled(kab, ca, cb):
+    """``k_ab`` times the harmonic mean of the coefficients ``ca``, ``cb`` of its two particles."""
     return kab * 2.0 * ca * cb / (ca + cb)
 
 
@@ -93,6 +97,7 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
     vals = np.empty(nnz)
     anchor = np.zeros(indptr.shape[0] - 1)
     with_field = field.shape[0] > 0
+    with_coef = coef.shape[0] > 0  # empty: no porous coefficient
     lap = np.zeros(n_centre if with_field else 0)
     for a in prange(n_centre):
         ra = row_of[a]
@@ -111,10 +116,12 @@ def _fill_rows(x, volume, n_centre, offsets, indices, row_of, h, norm, eta2, rho
             b = indices[j]
             if b >= n_centre or skip[b]:
                 continue
-            kab = pair_coefficient(x, volume, a, b, h, norm, eta2, rho0)
+            kab = shao_lo_coefficient(x[a, 0] - x[b, 0], x[a, 1] - x[b, 1], volume[a], volume[b], h, norm, eta2,
+                                      rho0)
             if kab == 0.0:
                 continue
-            kab = scaled_pair(kab, coef, a, b)
+            if with_coef:
+                kab = harmonic_scaled(kab, coef[a], coef[b])
             if with_field:
                 acc += kab * (field[a] - field[b])
             diag += kab
@@ -201,6 +208,7 @@ def _pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta
     ghost terms (used for the hydrostatic balance of the PPE source); ``coef`` as in M.
     """
     out = np.zeros(n_centre)
+    with_coef = coef.shape[0] > 0
     for a in prange(n_centre):
         if skip[a]:
             continue
@@ -209,7 +217,11 @@ def _pair_laplacian(x, f, volume, skip, n_centre, offsets, indices, h, norm, eta
             b = indices[j]
             if b >= n_centre or skip[b]:
                 continue
-            acc += scaled_pair(pair_coefficient(x, volume, a, b, h, norm, eta2, rho0), coef, a, b) * (f[a] - f[b])
+            kab = shao_lo_coefficient(x[a, 0] - x[b, 0], x[a, 1] - x[b, 1], volume[a], volume[b], h, norm, eta2,
+                                      rho0)
+            if with_coef:
+                kab = harmonic_scaled(kab, coef[a], coef[b])
+            acc += kab * (f[a] - f[b])
         out[a] = acc
     return out
 

@@ -36,96 +36,112 @@ BLOCK_ROWS_MIN = 1000
 PARALLEL_ROWS_MIN = 1000
 
 
-@jit
-def _row_product(indptr, indices, data, x, i):
-    """Row ``i`` of ``A x`` (CSR)."""
-    s = 0.0
-    for k in range(indptr[i], indptr[i + 1]):
-        s += data[k] * x[indices[k]]
-    return s
-
-
-# the row loops over both cores for the large levels, and serially for the small ones (where a parallel
-# launch costs more than it saves)
+# The row loops are written out in each kernel: a call to a compiled helper that takes arrays costs a
+# reference count on each array per call, which doubled the time of a CSR product of the D0 = 0.004 m PPE
+# (measured: 0.17 ms against 0.088 ms on one thread). The large levels loop over both cores, the small ones
+# serially (where a parallel launch costs more than it saves).
 @jit_parallel
 def _spmv(indptr, indices, data, x, y):
     """``y = A x``."""
     for i in prange(indptr.size - 1):
-        y[i] = _row_product(indptr, indices, data, x, i)
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        y[i] = s
 
 
 @jit
 def _spmv_serial(indptr, indices, data, x, y):
     for i in range(indptr.size - 1):
-        y[i] = _row_product(indptr, indices, data, x, i)
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        y[i] = s
 
 
 @jit_parallel
 def _residual(indptr, indices, data, x, b, r):
     """``r = b - A x``."""
     for i in prange(indptr.size - 1):
-        r[i] = b[i] - _row_product(indptr, indices, data, x, i)
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        r[i] = b[i] - s
 
 
 @jit
 def _residual_serial(indptr, indices, data, x, b, r):
     for i in range(indptr.size - 1):
-        r[i] = b[i] - _row_product(indptr, indices, data, x, i)
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        r[i] = b[i] - s
 
 
 @jit_parallel
 def _add_spmv(indptr, indices, data, x, y):
     """``y += A x``."""
     for i in prange(indptr.size - 1):
-        y[i] += _row_product(indptr, indices, data, x, i)
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        y[i] += s
 
 
 @jit
 def _add_spmv_serial(indptr, indices, data, x, y):
     for i in range(indptr.size - 1):
-        y[i] += _row_product(indptr, indices, data, x, i)
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        y[i] += s
 
 
 @jit
-def _gs_split_rows(indptr, mid, indices, data, x, x_old, b, lo, hi, forward):
+def _gs_split_rows(indptr, marks, indices, data, x, x_old, b, lo, hi, forward):
     """Gauss-Seidel over the rows ``lo..hi-1`` (forward or backward, as pyamg's ``gauss_seidel``) of a
-    block whose rows hold their columns inside the block first (``indptr[i]..mid[i]``, read from ``x``:
-    the latest values) and the others after (``mid[i]..indptr[i+1]``, read from ``x_old``: the values
-    before the sweep). With one block ``mid`` is ``indptr[1:]``: plain Gauss-Seidel in place."""
+    block laid out by :func:`split_by_block`: row ``i`` holds its columns inside the block first
+    (``indptr[i]..marks[i, 1]``, read from ``x``: the latest values), its diagonal at ``marks[i, 0]``
+    among them, and the others after (``marks[i, 1]..indptr[i+1]``, read from ``x_old``: the values
+    before the sweep). With one block every column is inside: plain Gauss-Seidel in place. The loops
+    run around the diagonal (no test per entry); a row without a non-zero diagonal is left as it is."""
     n = hi - lo
     for m in range(n):
         i = lo + m if forward else hi - 1 - m
-        diag = 0.0
+        d = marks[i, 0]
+        if d < 0 or data[d] == 0.0:
+            continue
         s = b[i]
-        for k in range(indptr[i], mid[i]):
-            j = indices[k]
-            if j == i:
-                diag = data[k]
-            else:
-                s -= data[k] * x[j]
-        for k in range(mid[i], indptr[i + 1]):
+        for k in range(indptr[i], d):
+            s -= data[k] * x[indices[k]]
+        for k in range(d + 1, marks[i, 1]):
+            s -= data[k] * x[indices[k]]
+        for k in range(marks[i, 1], indptr[i + 1]):
             s -= data[k] * x_old[indices[k]]
-        if diag != 0.0:
-            x[i] = s / diag
+        x[i] = s / data[d]
 
 
 @jit_parallel
-def split_by_block(indptr, indices, data, bounds, out_indices, out_data, mid):
-    """Reorder each row's entries so that the columns inside the row's block come first;
-    ``mid[i]`` is where the others start."""
+def split_by_block(indptr, indices, data, bounds, out_indices, out_data, marks):
+    """Reorder each row's entries so that the columns inside the row's block come first (each group in
+    CSR order); ``marks[i, 0]`` is the entry of the diagonal (-1 if none; the matrices here are canonical
+    CSR, each entry stored once), ``marks[i, 1]`` where the columns outside start."""
     n_blocks = bounds.size - 1
     for blk in prange(n_blocks):
         lo = bounds[blk]
         hi = bounds[blk + 1]
         for i in range(lo, hi):
             k_in = indptr[i]
+            marks[i, 0] = -1
             for k in range(indptr[i], indptr[i + 1]):
                 j = indices[k]
                 if lo <= j < hi:
+                    if j == i:
+                        marks[i, 0] = k_in
                     out_indices[k_in] = j
                     out_data[k_in] = data[k]
                     k_in += 1
-            mid[i] = k_in
+            marks[i, 1] = k_in
             for k in range(indptr[i], indptr[i + 1]):
                 j = indices[k]
                 if not lo <= j < hi:
@@ -135,38 +151,38 @@ def split_by_block(indptr, indices, data, bounds, out_indices, out_data, mid):
 
 
 @jit_parallel
-def _hybrid_sweep(indptr, mid, indices, data, x, x_old, b, bounds, forward):
+def _hybrid_sweep(indptr, marks, indices, data, x, x_old, b, bounds, forward):
     """One Gauss-Seidel sweep in all row blocks at once."""
     x_old[:] = x
     for blk in prange(bounds.size - 1):
-        _gs_split_rows(indptr, mid, indices, data, x, x_old, b, bounds[blk], bounds[blk + 1], forward)
+        _gs_split_rows(indptr, marks, indices, data, x, x_old, b, bounds[blk], bounds[blk + 1], forward)
 
 
 @jit
-def _symmetric_gs(indptr, mid, indices, data, x, x_old, b, bounds):
+def _symmetric_gs(indptr, marks, indices, data, x, x_old, b, bounds):
     """pyamg's symmetric sweep (forward, then backward); hybrid over the blocks if more than one."""
-    if bounds.size == 2:  # one block: in place, no snapshot (x_old is never read)
-        _gs_split_rows(indptr, mid, indices, data, x, x, b, 0, bounds[1], True)
-        _gs_split_rows(indptr, mid, indices, data, x, x, b, 0, bounds[1], False)
+    if bounds.size == 2:  # one block: in place, no snapshot (every column is read from x)
+        _gs_split_rows(indptr, marks, indices, data, x, x, b, 0, bounds[1], True)
+        _gs_split_rows(indptr, marks, indices, data, x, x, b, 0, bounds[1], False)
     else:
-        _hybrid_sweep(indptr, mid, indices, data, x, x_old, b, bounds, True)
-        _hybrid_sweep(indptr, mid, indices, data, x, x_old, b, bounds, False)
+        _hybrid_sweep(indptr, marks, indices, data, x, x_old, b, bounds, True)
+        _hybrid_sweep(indptr, marks, indices, data, x, x_old, b, bounds, False)
 
 
 @jit
-def _level_operator(lvl, n, a_ptr, a_mid, a_ind, a_val, c_ptr, c_mid, c_ind, c_val, lv_ptr, lv_nz):
+def _level_operator(lvl, n, a_ptr, a_marks, a_ind, a_val, c_ptr, c_marks, c_ind, c_val, lv_ptr, lv_nz):
     """Level ``lvl``'s operator: the current matrix on level 0, the hierarchy's below."""
     if lvl == 0:
-        return a_ptr, a_mid, a_ind, a_val
+        return a_ptr, a_marks, a_ind, a_val
     p0 = lv_ptr[lvl - 1]
     z0 = lv_nz[lvl - 1]
-    return c_ptr[p0:p0 + n + 1], c_mid[p0 - (lvl - 1):p0 - (lvl - 1) + n], c_ind[z0:], c_val[z0:]
+    return c_ptr[p0:p0 + n + 1], c_marks[p0 - (lvl - 1):p0 - (lvl - 1) + n], c_ind[z0:], c_val[z0:]
 
 
 @jit
-def _vcycle(a_ptr, a_mid, a_ind, a_val,  # level 0: the current step's matrix, split by block
+def _vcycle(a_ptr, a_marks, a_ind, a_val,  # level 0: the current step's matrix, split by block
             lv_n, lv_vec, lv_bnd, bounds,  # per level: rows, offset in the work vectors, offset in bounds
-            c_ptr, c_mid, c_ind, c_val, lv_ptr, lv_nz,  # coarse operators A_1..A_{L-1}, concatenated, split
+            c_ptr, c_marks, c_ind, c_val, lv_ptr, lv_nz,  # coarse operators A_1..A_{L-1}, concatenated, split
             p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz,  # interpolations P_0..P_{L-2}
             r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz,  # restrictions R_0..R_{L-2}
             pinv, b0, x0, xs, bs, rs, olds):
@@ -183,7 +199,8 @@ def _vcycle(a_ptr, a_mid, a_ind, a_val,  # level 0: the current step's matrix, s
     for lvl in range(n_lv - 1):
         n = lv_n[lvl]
         v0 = lv_vec[lvl]
-        ap, am, ai, av = _level_operator(lvl, n, a_ptr, a_mid, a_ind, a_val, c_ptr, c_mid, c_ind, c_val, lv_ptr, lv_nz)
+        ap, am, ai, av = _level_operator(lvl, n, a_ptr, a_marks, a_ind, a_val, c_ptr, c_marks, c_ind, c_val,
+                                         lv_ptr, lv_nz)
         x = x0 if lvl == 0 else xs[v0:v0 + n]
         b = b0 if lvl == 0 else bs[v0:v0 + n]
         x[:] = 0.0
@@ -211,7 +228,8 @@ def _vcycle(a_ptr, a_mid, a_ind, a_val,  # level 0: the current step's matrix, s
         v0 = lv_vec[lvl]
         nc = lv_n[lvl + 1]
         c0 = lv_vec[lvl + 1]
-        ap, am, ai, av = _level_operator(lvl, n, a_ptr, a_mid, a_ind, a_val, c_ptr, c_mid, c_ind, c_val, lv_ptr, lv_nz)
+        ap, am, ai, av = _level_operator(lvl, n, a_ptr, a_marks, a_ind, a_val, c_ptr, c_marks, c_ind, c_val,
+                                         lv_ptr, lv_nz)
         x = x0 if lvl == 0 else xs[v0:v0 + n]
         b = b0 if lvl == 0 else bs[v0:v0 + n]
         q0 = lv_p_ptr[lvl]
@@ -231,8 +249,8 @@ def _dot(a, b):
 
 
 @jit
-def _pcg(a_ptr, a_mid, a_ind, a_val, b, x, tol, max_iter,
-         lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_mid, c_ind, c_val, lv_ptr, lv_nz,
+def _pcg(a_ptr, a_marks, a_ind, a_val, b, x, tol, max_iter,
+         lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_marks, c_ind, c_val, lv_ptr, lv_nz,
          p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz, r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz, pinv):
     """Preconditioned CG on ``A x = b`` from ``x`` (overwritten); stops when the recurrence residual
     ``|r| <= tol |b|`` (as scipy's ``cg`` with ``rtol``). Returns ``(iterations, converged)``."""
@@ -249,7 +267,7 @@ def _pcg(a_ptr, a_mid, a_ind, a_val, b, x, tol, max_iter,
     target = tol * np.sqrt(_dot(b, b))
     if np.sqrt(_dot(r, r)) <= target:
         return 0, True
-    _vcycle(a_ptr, a_mid, a_ind, a_val, lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_mid, c_ind, c_val, lv_ptr, lv_nz,
+    _vcycle(a_ptr, a_marks, a_ind, a_val, lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_marks, c_ind, c_val, lv_ptr, lv_nz,
             p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz, r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz, pinv, r, z, xs, bs,
             rs, olds)
     d = z.copy()
@@ -262,7 +280,7 @@ def _pcg(a_ptr, a_mid, a_ind, a_val, b, x, tol, max_iter,
             r[i] -= step * q[i]
         if np.sqrt(_dot(r, r)) <= target:
             return it, True
-        _vcycle(a_ptr, a_mid, a_ind, a_val, lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_mid, c_ind, c_val, lv_ptr,
+        _vcycle(a_ptr, a_marks, a_ind, a_val, lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_marks, c_ind, c_val, lv_ptr,
                 lv_nz, p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz, r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz, pinv, r,
                 z, xs, bs, rs, olds)
         rz_new = _dot(r, z)
@@ -288,19 +306,18 @@ def _csr(m):
 
 
 def split_csr(m, bounds):
-    """``m``'s CSR arrays with each row's in-block columns first: (indptr, mid, indices, data)."""
+    """``m``'s CSR arrays laid out for the Gauss-Seidel sweep by :func:`split_by_block`: (indptr, marks,
+    indices, data). With one block the entries keep their order."""
     ptr, ind, val = _csr(m)
-    if bounds.size <= 2:  # one block: nothing to reorder (mid is not read)
-        return ptr, ptr[1:], ind, val
-    mid = np.empty(m.shape[0], np.int64)
+    marks = np.empty((m.shape[0], 2), np.int64)
     ind2 = np.empty_like(ind)
     val2 = np.empty_like(val)
-    split_by_block(ptr, ind, val, bounds, ind2, val2, mid)
-    return ptr, mid, ind2, val2
+    split_by_block(ptr, ind, val, bounds, ind2, val2, marks)
+    return ptr, marks, ind2, val2
 
 
 def _concat(parts):
-    """Per-level CSR arrays ``(indptr, [mid,] indices, data)`` concatenated, with each level's start in
+    """Per-level CSR arrays ``(indptr, [marks,] indices, data)`` concatenated, with each level's start in
     indptr and in the entries (``parts`` not empty)."""
     ptr0 = np.cumsum([0] + [p[0].size for p in parts[:-1]]).astype(np.int64)
     nz0 = np.cumsum([0] + [p[-1].size for p in parts[:-1]]).astype(np.int64)
@@ -330,11 +347,12 @@ class CompiledVCycle:
         self.lv_bnd = np.concatenate([[0], np.cumsum([b.size for b in blocks])]).astype(np.int64)
         coarse = [split_csr(lv.A, blk) for lv, blk in zip(levels[1:-1], blocks[1:])]
         if coarse:
-            ptr, mid, ind, val, ptr0, nz0 = _concat(coarse)
+            ptr, marks, ind, val, ptr0, nz0 = _concat(coarse)
         else:
-            ptr, mid, ind, val = np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros(0, np.uint32), np.zeros(0)
+            ptr, marks, ind = np.zeros(1, np.int64), np.zeros((0, 2), np.int64), np.zeros(0, np.uint32)
+            val = np.zeros(0)
             ptr0 = nz0 = np.zeros(1, np.int64)
-        self.coarse_a = (ptr, mid, ind, val, ptr0, nz0)
+        self.coarse_a = (ptr, marks, ind, val, ptr0, nz0)
         self.interp = _concat([_csr(lv.P) for lv in levels[:-1]]) if len(levels) > 1 else _empty()
         self.restrict = _concat([_csr(lv.R) for lv in levels[:-1]]) if len(levels) > 1 else _empty()
         self.pinv = np.ascontiguousarray(scipy.linalg.pinv(levels[-1].A.toarray()))
