@@ -27,6 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .engine.jit import jit
+
 __all__ = ["SimulationFailed", "StateGuard", "GUARDS", "auto_max_speed", "scene_height"]
 
 GUARDS = ("non_finite", "speed_limit", "left_domain", "wall_crossing", "ppe_not_converged", "dt_collapse")
@@ -54,6 +56,28 @@ def auto_max_speed(case, scene) -> float:
     """``10 sqrt(2 g H)``, H from :func:`scene_height` (g = 9.81 m/s2 for a case without gravity)."""
     g = case.fluid.gravity_scale
     return AUTO_SPEED_FACTOR * math.sqrt(2.0 * g * scene_height(scene))
+
+
+@jit
+def _state_passes(x, u, p, max_speed2, lo, hi):
+    """Whether every position, velocity and pressure is finite, every speed within the bound and every
+    position inside ``[lo, hi]``: one compiled pass for the common case, where nothing needs reporting
+    (the numpy checks that name what failed then run only when this is False)."""
+    for i in range(x.shape[0]):
+        x0 = x[i, 0]
+        x1 = x[i, 1]
+        u0 = u[i, 0]
+        u1 = u[i, 1]
+        if not (np.isfinite(x0) and np.isfinite(x1) and np.isfinite(u0) and np.isfinite(u1)):
+            return False
+        if u0 * u0 + u1 * u1 > max_speed2:
+            return False
+        if x0 < lo[0] or x0 > hi[0] or x1 < lo[1] or x1 > hi[1]:
+            return False
+    for i in range(p.shape[0]):
+        if not np.isfinite(p[i]):
+            return False
+    return True
 
 
 @dataclass(frozen=True)
@@ -99,6 +123,8 @@ class StateGuard:
         ``removed``: fluid rows already out of the flow (parked), not checked for the domain.
         Returns the fluid rows that escaped above the domain's floor with ``remove_escaped``
         (the caller parks them); empty otherwise."""
+        if _state_passes(x, u, p, self.max_speed ** 2, self.lo, self.hi):
+            return np.zeros(0, np.int64)
         for name, arr in (("position", x), ("velocity", u), ("pressure", p)):
             bad = ~np.isfinite(arr)
             if bad.any():

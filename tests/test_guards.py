@@ -156,3 +156,28 @@ def test_domain_top_raises_the_left_domain_bound_and_refuses_one_below_the_walls
     assert raised == pytest.approx(5.0) and 0.6 < auto < 2.0  # walls 0.6 m high
     with pytest.raises(GeometryError, match="guards.domain_top = 0.3 m lies below"):
         build(make_tank(d0=D0, guards={"domain_top": 0.3}))
+
+
+def test_one_pass_state_check_flags_exactly_what_the_named_guards_catch():
+    """The compiled pass that lets a clean state through without the numpy checks is False for each
+    fault the named guards report (so those checks, and their messages, run whenever one is there)."""
+    import numpy as np
+
+    from ispher.guards import _state_passes
+
+    rng = np.random.default_rng(2)
+    lo, hi = np.array([0.0, 0.0]), np.array([1.0, 2.0])
+    x = rng.uniform(0.1, 0.9, (50, 2))
+    u = rng.uniform(-1.0, 1.0, (50, 2))
+    p = rng.uniform(0.0, 1e3, 60)
+    assert _state_passes(x, u, p, 4.0, lo, hi)
+    faults = []
+    for arr, index, value in ((x, (7, 1), np.nan), (u, (3, 0), np.inf), (p, 55, np.nan), (u, (9, 1), 2.01),
+                              (x, (4, 0), -1e-9), (x, (4, 1), 2.0 + 1e-9)):
+        bad = arr.copy()
+        bad[index] = value
+        args = {"x": x, "u": u, "p": p}
+        args[next(k for k, v in args.items() if v is arr)] = bad
+        faults.append(_state_passes(args["x"], args["u"], args["p"], 4.0, lo, hi))
+    assert not any(faults)
+    assert _state_passes(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0), 4.0, lo, hi)
