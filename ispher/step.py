@@ -340,7 +340,10 @@ class ISPHStep:
         self._nlist = None
         self._rebuilds = 0
         self.last_solve = None
+        #: the step's final PPE ``(A, rhs)``, kept only when ``keep_last_system`` (tools/bench.py re-solves it
+        #: fresh); otherwise the matrix goes as soon as it is solved, before the step's last neighbour builds
         self.last_system = None
+        self.keep_last_system = False
         # waves (issue 4): paddle motion, accelerating-wall dummies, absorbing zones; None without them
         self.waves = runtime_waves(case, particles, scene)
         # porous zones (issue 5, thesis chapter 6): porosity, implicit drag, interface zone; None without
@@ -516,7 +519,9 @@ class ISPHStep:
                 break
             dirichlet[neg] = True
         self.last_solve = res
-        self.last_system = (A, rhs)  # the final PPE of the step (benchmarks re-solve it fresh)
+        if self.keep_last_system:
+            self.last_system = (A, rhs)
+        del A, system, indptr, cols, vals, anchor  # the matrix's memory is free for the rest of the step
         if not res.converged and self.stop_on_ppe_failure:
             raise SimulationFailed(
                 "ppe_not_converged",

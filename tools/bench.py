@@ -47,8 +47,10 @@ def measure(case_path, sets, end, sample_every=25):
                       preconditioner=case.ppe.preconditioner)
             fresh.append(time.perf_counter() - t0)
 
+        sim = Simulation(case, out_dir=Path(tmp) / "run", progress=False)
+        sim.stepper.keep_last_system = True  # the step keeps its final PPE for resolve_fresh
         t0 = time.perf_counter()
-        res = Simulation(case, out_dir=Path(tmp) / "run", progress=False).run(on_step=[resolve_fresh])
+        res = sim.run(on_step=[resolve_fresh])
         wall = time.perf_counter() - t0 - sum(fresh)
     s = res.summary
     n_steps = s["n_steps"]

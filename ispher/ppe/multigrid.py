@@ -309,7 +309,7 @@ def split_csr(m, bounds):
     """``m``'s CSR arrays laid out for the Gauss-Seidel sweep by :func:`split_by_block`: (indptr, marks,
     indices, data). With one block the entries keep their order."""
     ptr, ind, val = _csr(m)
-    marks = np.empty((m.shape[0], 2), np.int64)
+    marks = np.empty((m.shape[0], 2), np.int32)
     ind2 = np.empty_like(ind)
     val2 = np.empty_like(val)
     split_by_block(ptr, ind, val, bounds, ind2, val2, marks)
@@ -349,7 +349,7 @@ class CompiledVCycle:
         if coarse:
             ptr, marks, ind, val, ptr0, nz0 = _concat(coarse)
         else:
-            ptr, marks, ind = np.zeros(1, np.int64), np.zeros((0, 2), np.int64), np.zeros(0, np.uint32)
+            ptr, marks, ind = np.zeros(1, np.int64), np.zeros((0, 2), np.int32), np.zeros(0, np.uint32)
             val = np.zeros(0)
             ptr0 = nz0 = np.zeros(1, np.int64)
         self.coarse_a = (ptr, marks, ind, val, ptr0, nz0)

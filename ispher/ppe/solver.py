@@ -158,6 +158,10 @@ class PPESolver:
         if fresh:
             self._base_iters = iters
         self._last_iters = iters
+        # pyamg's own cycle (the fallback) reads the finest operator from the hierarchy during the solve only;
+        # between solves the hierarchy points at its set-up matrix (kept anyway), not at this step's, which would
+        # otherwise stay alive while the next step assembles its own (measured: the peak at D0 = 0.001 m)
+        self._ml.levels[0].A = self._A_setup
         return PPEResult(p, iters, residual, converged, setup_s, solve_s)
 
     def _setup(self, A):
