@@ -132,7 +132,7 @@ def main():
     args = ap.parse_args()
     py = ensure_pysph(Path(args.venv))
     with tempfile.TemporaryDirectory() as tmp:
-        work = Path(args.out or tmp)
+        work = Path(args.out or tmp).resolve()  # the PySPH runs start in it: relative paths would resolve twice
         work.mkdir(parents=True, exist_ok=True)
         runs = {"ispher": run_ispher(args.dx, args.tf, work)}
         for scheme in args.schemes.split(","):
