@@ -120,5 +120,6 @@ def mean_series_report(records):
                          f"{st['time_of_peak']:.4f} +- {st['time_of_peak_se']:.4f} s")
         print(f"  {pol}: " + "; ".join(cells))
 
+
 if __name__ == "__main__":
     main()

@@ -83,7 +83,7 @@ def _row_counts(x, n_centre, offsets, indices, row_of, support2, skip, full):
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
             r2 = dx * dx + dy * dy
-            if 0.0 < r2 < support2:  # the pairs pair_coefficient keeps
+            if 0.0 < r2 < support2:  # the pairs shao_lo_coefficient keeps
                 k += 1
         counts[ra] = k
     return counts
