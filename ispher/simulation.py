@@ -205,12 +205,13 @@ class Simulation:
         """Where the errors of E_den and E_div sit (thesis 5.5.2): per particle
         ``density_error = (rho - rho0) / rho0`` (summation density) and ``divergence`` = div u
         (1/s), by the operators of the after-correction diagnostics; 0 on dummy particles."""
-        from .engine.operators import density_and_divergence
+        from .engine.operators import density_divergence_and_wall_side
 
         P, st = self.particles, self.stepper
         nc = P.n_centre
         offsets, indices = st._list_for(P.x)
-        rho, div = density_and_divergence(P.x, P.u, P.mass, nc, offsets, indices, st.h, st.norm)
+        rho, div, _ = density_divergence_and_wall_side(P.x, P.u, P.mass, P.n_fluid, nc, offsets, indices, st.h,
+                                                       st.norm, P.wall_of, P.wall_normal, st.wall_normal2)
         density_error = np.zeros(P.n)
         divergence = np.zeros(P.n)
         density_error[:nc] = (rho - st.rho0) / st.rho0

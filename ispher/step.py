@@ -85,7 +85,7 @@ import scipy.sparse as sp
 
 from .engine import operators as ops
 from .engine.kernel import kernel_norm
-from .engine.neighbours import build_neighbour_list, cell_order
+from .engine.neighbours import build_neighbour_list, cell_order, largest_displacement
 from .engine.turbulence import corrected_kernel_factors, sps_acceleration, strain_rate
 from .guards import SimulationFailed, StateGuard
 from .porous.interface import interface_average
@@ -171,14 +171,6 @@ def half_plane_tables(h, norm, eta2, rho0, n=1600):
             "a1": beyond(sums[1] * area),
             "b": beyond(sums[2] * area),
             "bt": beyond(sums[3] * area)}
-
-
-def _largest_displacement(x, x_ref) -> float:
-    """The largest distance between a particle's position in ``x`` and in ``x_ref`` (0 for none)."""
-    if not len(x):
-        return 0.0
-    d = x - x_ref
-    return float(np.sqrt(np.max(np.einsum("ij,ij->i", d, d))))
 
 
 #: the arguments of the pressure gradient for "no porous interface" (see ``ISPHStep._gradient``)
@@ -355,10 +347,10 @@ class ISPHStep:
         t0 = time.perf_counter()
         nf = self.P.n_fluid
         if self._nlist is not None:
-            disp = _largest_displacement(x[:nf], self._x_ref[:nf])
+            disp = largest_displacement(x[:nf], self._x_ref[:nf])
             if self.waves is not None and self.waves.moving.size:  # a moving wall
                 mv = self.waves.moving
-                disp = max(disp, _largest_displacement(x[mv], self._x_ref[mv]))
+                disp = max(disp, largest_displacement(x[mv], self._x_ref[mv]))
             if disp <= 0.5 * self.skin:
                 return self._nlist
         self._nlist = build_neighbour_list(x, self.P.n_centre, self.cutoff)
@@ -443,28 +435,37 @@ class ISPHStep:
         # 2. intermediate density, divergences and free surface at r*
         offsets, indices = self._list_for(x_star)
         t0 = time.perf_counter()
-        rho_star = ops.summation_density(x_star, P.mass, nc, offsets, indices, h, norm)
+        g_share = self.g if coef is None else coef[:nf, None] * self.g  # gravity's share of u* / dt
+        fall = None
+        if self.WELL_BALANCED and self.alpha > 0.0:
+            # the density term's hydrostatic balance (below) needs rho at r^t + u dt, without and with
+            # this step's free fall g dt^2: the same pass as rho*
+            x_now = x.copy()
+            x_now[:nf] += u[:nf] * dt
+            x_fall = x_now.copy()
+            x_fall[:nf] += g_share * dt * dt
+            rho_star, rho_now, rho_fall = ops.summation_density_triple(x_star, x_now, x_fall, P.mass, nc, offsets,
+                                                                       indices, h, norm)
+            fall = (rho_now - rho_fall) / (rho0 * dt * dt)
+        else:
+            rho_star = ops.summation_density(x_star, P.mass, nc, offsets, indices, h, norm)
         volume = self.volume0.copy()
         volume[:nf] = P.mass[:nf] / rho_star[:nf]
-        div_u, div_r = ops.velocity_and_position_divergence(
-            x_star, u_star, rho_star, P.mass, volume, nc, offsets, indices, h, norm)
+        div_r = ops.position_divergence(x_star, volume, nc, offsets, indices, h, norm)
         surface = rho_star < self.beta * rho0
         surface[:nf] |= div_r[:nf] < self.div_r_min
-        sf = self._surface_model(x_star, offsets, indices, surface)
+        skip = self._dry_boundary(x_star, offsets, indices)
+        # the velocity divergence over the wet neighbours, in the surface model's pass; with gravity's
+        # share of u* (for the hydrostatic balance, below) as its second field
+        u_g = u_star
+        if self.WELL_BALANCED:
+            u_g = np.zeros((n, 2))
+            u_g[:nf] = g_share
+        support, grad_support, count, div_u, div_g = ops.wet_support_and_divergence(
+            x_star, u_star, u_g, rho_star, P.mass, self.volume0, skip, nc, offsets, indices, h, norm)
+        sf = self._surface_model(x_star, offsets, indices, surface, skip, support, grad_support, count)
         if coef is not None:
             sf["extra_diag"] *= coef  # the ghost terms of row a belong to div(c grad P): c_a
-        skip = sf["skip"]
-        div_g = None
-        if self.WELL_BALANCED:
-            # with gravity's share of u* (for the hydrostatic balance, below) in the same pass
-            u_g = np.zeros((n, 2))
-            u_g[:nf] = self.g if coef is None else coef[:nf, None] * self.g
-            div_u_wet, div_g = ops.velocity_divergence_wet_pair(x_star, u_star, u_g, rho_star, P.mass, skip, nc,
-                                                                offsets, indices, h, norm)
-            if skip.any():
-                div_u = div_u_wet
-        elif skip.any():
-            div_u = ops.velocity_divergence_wet(x_star, u_star, rho_star, P.mass, skip, nc, offsets, indices, h, norm)
         t0 = self.timer.add("operators", t0)
 
         # 3. PPE: M p = -V source on the fluid and wet wall particles that are not Dirichlet
@@ -479,14 +480,8 @@ class ISPHStep:
             # gravity's share of each source term replaced by the discrete hydrostatic balance
             bal_div, hyd, off = self._balance(system[4], div_g, sf)
             s_div -= bal_div
-            if self.alpha > 0.0:
+            if fall is not None:
                 # rho* includes the free fall g dt^2 of this step
-                x_now = x.copy()
-                x_now[:nf] += u[:nf] * dt
-                x_fall = x_now.copy()
-                x_fall[:nf] += (self.g if coef is None else coef[:nf, None] * self.g) * dt * dt
-                rho_now, rho_fall = ops.summation_density_pair(x_now, x_fall, P.mass, nc, offsets, indices, h, norm)
-                fall = (rho_now - rho_fall) / (rho0 * dt * dt)
                 fall[off] = 0.0
                 s_rho -= fall - hyd
         if self.compression_only:
@@ -573,12 +568,13 @@ class ISPHStep:
 
         # after-correction diagnostics at r^{t+1} (thesis eq. 4.2, 5.2, 5.3)
         t0 = time.perf_counter()
-        rho_new, div_new = ops.density_and_divergence(x_new, u_new, P.mass, nc, offsets, indices, h, norm)
+        rho_new, div_new, side = ops.density_divergence_and_wall_side(x_new, u_new, P.mass, nf, nc, offsets, indices, h,
+                                                                      norm, P.wall_of, P.wall_normal,
+                                                                      self.wall_normal2)
         inner = ~surface[:nf]
         n_inner = int(inner.sum())
         E_den = float(np.abs(rho_new[:nf][inner] - rho0).sum() / (rho0 * n_inner)) if n_inner else 0.0
         E_div = float(np.abs(div_new[:nf][inner]).sum() / n_inner) if n_inner else 0.0
-        side = ops.nearest_boundary_side(x_new, nf, nc, offsets, indices, P.wall_of, P.wall_normal, self.wall_normal2)
         crossing = np.flatnonzero((side < 0.0) & ~self.crossed[P.id[:nf]])  # fluid rows, newly behind a wall
         t0 = self.timer.add("operators", t0)
 
@@ -627,8 +623,30 @@ class ISPHStep:
     def particles_removed(self) -> int:
         return int((self.P.kind[:self.P.n_fluid] == REMOVED).sum())
 
-    def _surface_model(self, x, offsets, indices, surface):
-        """Dirichlet rows, dry boundary particles, ghost terms and surface normals at ``x``.
+    def _dry_boundary(self, x, offsets, indices):
+        """``skip``, per particle: the dry boundary particles at ``x``, which stand for air (ghost model only).
+
+        A wall particle is dry when under half of its fluid side holds fluid and no fluid particle is
+        close; its dummy particles follow it.
+        """
+        P = self.P
+        nf, nc, n = P.n_fluid, P.n_centre, P.n
+        skip = np.zeros(n, np.bool_)
+        if self.FREE_SURFACE == "ghost":
+            s_f, s_b = ops.fluid_boundary_sums(x, self.volume0, nf, nc, offsets, indices, self.h, self.norm,
+                                               nf)  # walls only
+            fluid = np.zeros(nc, np.bool_)
+            fluid[:nf] = True
+            touch = ops.near_flagged(x, fluid, nf, nc, offsets, indices, 1.2 * self.scene.spacing)
+            dry = (s_f[nf:] < 0.5 * np.maximum(1.0 - s_b[nf:], 1e-12)) & ~touch[nf:]
+            skip[nf:nc] = dry
+            skip[nc:] = dry[P.wall_of[nc - nf:] - nf]
+        return skip
+
+    def _surface_model(self, x, offsets, indices, surface, skip, S, gs, count):
+        """Dirichlet rows, ghost terms and surface normals at ``x``, given the dry boundary particles
+        ``skip`` (:meth:`_dry_boundary`) and the support present around each centre (``S``, ``gs`` =
+        grad S and the neighbour ``count``: :func:`~ispher.engine.operators.wet_support_and_divergence`).
 
         Ghost model: a centre with Shepard sum ``S < 1`` near a flagged surface is taken to
         sit at the distance ``d`` inside a flat surface with that ``S`` (table
@@ -641,21 +659,10 @@ class ISPHStep:
         P = 0 below ``d = GHOST_DMIN h``.
         """
         P = self.P
-        nf, nc, n = P.n_fluid, P.n_centre, P.n
-        h, norm = self.h, self.norm
-        skip = np.zeros(n, np.bool_)
+        nf, nc = P.n_fluid, P.n_centre
+        h = self.h
         out = {"skip": skip, "extra_diag": np.zeros(nc), "t_ghost": np.zeros((nf, 3)),
                "r_ghost": np.zeros((nf, 2))}
-        if self.FREE_SURFACE == "ghost":
-            # dry boundary particles (air): under half of their fluid side holds fluid and no fluid is close
-            s_f, s_b = ops.fluid_boundary_sums(x, self.volume0, nf, nc, offsets, indices, h, norm, nf)  # walls only
-            fluid = np.zeros(nc, np.bool_)
-            fluid[:nf] = True
-            touch = ops.near_flagged(x, fluid, nf, nc, offsets, indices, 1.2 * self.scene.spacing)
-            dry = (s_f[nf:] < 0.5 * np.maximum(1.0 - s_b[nf:], 1e-12)) & ~touch[nf:]
-            skip[nf:nc] = dry
-            skip[nc:] = dry[P.wall_of[nc - nf:] - nf]
-        S, gs, count = ops.support_moments(x, self.volume0, skip, nc, offsets, indices, h, norm)
         spray = np.zeros(nc, np.bool_)
         if self.spray_neighbours > 0:
             spray[:nf] = count[:nf] < self.spray_neighbours
@@ -719,7 +726,7 @@ class ISPHStep:
         operator is ``div(c grad P)``: both carry c, and hydrostatic pressure stays the solution.
         ``lap`` is the pair Laplacian ``M_pairs P_g`` on the unknowns' rows (from the assembly's pass,
         :meth:`_assemble`); ``div_g`` is ``D(g)``, the wet velocity divergence of gravity's share of u*
-        (computed in the same pass as u*'s own, :func:`~ispher.engine.operators.velocity_divergence_wet_pair`).
+        (computed in the same pass as u*'s own, :func:`~ispher.engine.operators.wet_support_and_divergence`).
         """
         nc = self.P.n_centre
         off = sf["dirichlet"] | sf["skip"][:nc]

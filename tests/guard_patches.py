@@ -5,6 +5,7 @@
 Each fault acts from a given step on, so that the run has a good state to save first.
 """
 import functools
+import sys
 
 import numpy as np
 
@@ -61,19 +62,21 @@ def _through_the_floor(spacing):
     real one, on the moved position) must find it."""
     from ispher.engine import operators
 
-    original = operators.nearest_boundary_side
+    original = operators.density_divergence_and_wall_side
     calls = {"n": 0}
 
-    def side(x, n_fluid, *args):
+    def side(x, u, mass, n_fluid, *args):
+        if sys._getframe(1).f_code.co_name != "advance":  # the output's error fields call it too
+            return original(x, u, mass, n_fluid, *args)
         calls["n"] += 1
         if calls["n"] == FAULT_FROM_STEP:
             fluid = x[:n_fluid]
             centre = np.abs(fluid[:, 0] - 0.5 * (fluid[:, 0].min() + fluid[:, 0].max()))
             k = int(np.lexsort((centre, np.round(fluid[:, 1] / spacing)))[0])
             x[k, 1] -= 2.0 * spacing
-        return original(x, n_fluid, *args)
+        return original(x, u, mass, n_fluid, *args)
 
-    operators.nearest_boundary_side = side
+    operators.density_divergence_and_wall_side = side
 
 
 FAULTS = {"non_finite": _inf_pressure, "dt_collapse": _runaway_velocity, "wall_crossing": _through_the_floor}

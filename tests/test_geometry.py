@@ -117,8 +117,25 @@ def test_a_submerged_step_corner_leaves_the_lattice_alone_and_holds_at_rest():
     hit = ops.wall_contact(x, u, nf, offsets, indices, P.wall_of, P.wall_normal, P.wall_normal2,
                            0.5 * scene.wall_spacing, 0.25 * scene.spacing)
     assert hit.sum() == 0 and np.array_equal(x, P.x)
-    side = ops.nearest_boundary_side(x, nf, P.n_centre, offsets, indices, P.wall_of, P.wall_normal, P.wall_normal2)
+    side = _wall_side(x, P, scene, offsets, indices)
     assert side.min() > 0.0
+    # two particles pushed behind the step's faces read negative, the others are untouched; each side is
+    # the distance along the normal(s) of the wall particle of the nearest boundary particle (numpy)
+    rows = [int(np.argmin(np.linalg.norm(x[:nf] - p, axis=1))) for p in ([0.5, 0.42], [1.02, 0.2])]
+    x[rows[0]] = [0.5, 0.37]   # behind the upper floor's wall particles (y = 0.38)
+    x[rows[1]] = [0.97, 0.2]   # behind the step face's wall particles (x = 0.98)
+    side = _wall_side(x, P, scene, offsets, indices)
+    assert np.all(side[rows] < 0.0) and np.delete(side, rows).min() > 0.0
+    for a in range(nf):
+        lst = indices[offsets[a]:offsets[a + 1]]
+        bnd = lst[lst >= nf]
+        if bnd.size == 0:
+            assert side[a] == np.inf
+            continue
+        b = bnd[np.argmin(np.sum((x[a] - x[bnd]) ** 2, axis=1))]
+        w = P.wall_of[b - nf]
+        r = x[a] - x[w]
+        assert abs(side[a] - max(r @ P.wall_normal[w - nf], r @ P.wall_normal2[w - nf])) < 1e-12
     sim = Simulation(case, progress=False)
     res = sim.run()
     assert res.status == "ok", res.reason
@@ -160,3 +177,10 @@ def test_jitter_displaces_only_the_fluid_within_its_bound_and_the_seed_reproduce
     assert np.array_equal(first.x, again.x)
     assert not np.array_equal(first.x[:nf], other.x[:nf])
     assert np.array_equal(build(make_tank(d0=d0, particles={"spacing": d0, "jitter": 0.0}))[0].x, lattice.x)
+
+
+def _wall_side(x, P, scene, offsets, indices):
+    """The wall side of every fluid particle, from the step's after-correction pass."""
+    return ops.density_divergence_and_wall_side(x, np.zeros_like(x), P.mass, P.n_fluid, P.n_centre, offsets, indices,
+                                                scene.h, kernel_norm(scene.h), P.wall_of, P.wall_normal,
+                                                P.wall_normal2)[2]

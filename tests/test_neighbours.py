@@ -2,7 +2,7 @@
 import numpy as np
 
 from ispher.engine import neighbours
-from ispher.engine.neighbours import build_neighbour_list, cell_order
+from ispher.engine.neighbours import build_neighbour_list, cell_order, largest_displacement
 
 
 def brute(x, n_centre, cutoff):
@@ -46,3 +46,14 @@ def test_cell_order_is_a_permutation():
     x = rng.uniform(0, 1, size=(500, 2))
     order = cell_order(x, 0.1)
     assert sorted(order.tolist()) == list(range(500))
+
+
+def test_largest_displacement_is_numpys_and_flags_a_non_finite_position():
+    rng = np.random.default_rng(11)
+    x_ref = rng.uniform(size=(500, 2))
+    x = x_ref + rng.normal(scale=1e-3, size=x_ref.shape)
+    d = x - x_ref
+    assert largest_displacement(x, x_ref) == np.sqrt(np.max(np.einsum("ij,ij->i", d, d)))
+    assert largest_displacement(x[:0], x_ref[:0]) == 0.0
+    x[100, 1] = np.nan
+    assert np.isnan(largest_displacement(x, x_ref))  # the Verlet list is rebuilt, not kept

@@ -40,7 +40,9 @@ def test_divergence_of_linear_field(lattice):
     x, mass, norm, off, idx, inner = lattice
     u = np.column_stack([0.3 * x[:, 0] - 0.7 * x[:, 1] + 1.0, 0.2 * x[:, 0] + 0.5 * x[:, 1]])
     rho = ops.summation_density(x, mass, len(x), off, idx, H, norm)
-    div_u, div_r = ops.velocity_and_position_divergence(x, u, rho, mass, mass / RHO0, len(x), off, idx, H, norm)
+    div_r = ops.position_divergence(x, mass / RHO0, len(x), off, idx, H, norm)
+    skip = np.zeros(len(x), np.bool_)
+    div_u = ops.wet_support_and_divergence(x, u, u, rho, mass, mass / RHO0, skip, len(x), off, idx, H, norm)[3]
     assert np.allclose(div_u[inner], 0.8, rtol=1.5e-2)
     assert np.allclose(div_r[inner], 2.0, rtol=1.5e-2)  # Lee et al. (2008): 2 in the 2D interior
 
@@ -100,12 +102,51 @@ def test_a_list_with_a_skin_gives_the_sums_of_the_exact_support():
     rho_w = ops.summation_density(x, mass, n, *wide, H, norm)
     rho_e = ops.summation_density(x, mass, n, *exact, H, norm)
     assert np.array_equal(rho_w, rho_e)
-    du_w, dr_w = ops.velocity_and_position_divergence(x, u, rho_w, mass, mass / RHO0, n, *wide, H, norm)
-    du_e, dr_e = ops.velocity_and_position_divergence(x, u, rho_e, mass, mass / RHO0, n, *exact, H, norm)
-    assert np.array_equal(du_w, du_e) and np.array_equal(dr_w, dr_e)
+    dr_w = ops.position_divergence(x, mass / RHO0, n, *wide, H, norm)
+    dr_e = ops.position_divergence(x, mass / RHO0, n, *exact, H, norm)
+    assert np.array_equal(dr_w, dr_e)
     skip = np.zeros(n, np.bool_)
-    s_w, g_w, c_w = ops.support_moments(x, mass / RHO0, skip, n, *wide, H, norm)
-    s_e, g_e, c_e = ops.support_moments(x, mass / RHO0, skip, n, *exact, H, norm)
+    s_w, g_w, c_w, du_w, dv_w = ops.wet_support_and_divergence(x, u, -u, rho_w, mass, mass / RHO0, skip, n, *wide, H,
+                                                               norm)
+    s_e, g_e, c_e, du_e, dv_e = ops.wet_support_and_divergence(x, u, -u, rho_e, mass, mass / RHO0, skip, n, *exact,
+                                                               H, norm)
     assert np.array_equal(s_w, s_e) and np.array_equal(g_w, g_e) and np.array_equal(c_w, c_e)
+    assert np.array_equal(du_w, du_e) and np.array_equal(dv_w, dv_e) and np.array_equal(dv_w, -du_w)
     # and no pair within 2h was dropped: the neighbour counts within 2h are numpy's
     assert np.array_equal(c_w, np.bincount(centre[keep], minlength=n))
+
+
+def test_the_fused_passes_equal_their_sums_one_at_a_time():
+    """The step's fused passes: three summation densities in one pass equal three passes bit for bit,
+    and the wet support moments and divergences equal a brute-force sum over the pairs within 2h that
+    are not skipped (a quarter of the particles skipped at random)."""
+    from ispher.engine.kernel import dwdr_cubic, w_cubic
+
+    rng = np.random.default_rng(7)
+    x = block_lattice((0.0, 0.0), (0.2, 0.2), D0) + rng.uniform(-0.25, 0.25, (400, 2)) * D0
+    n = len(x)
+    norm = kernel_norm(H)
+    mass = RHO0 * D0 * D0 * rng.uniform(0.9, 1.1, n)
+    vol = mass / RHO0
+    lst = build_neighbour_list(x, n, 2 * H + 0.3 * D0)  # with a skin, as in a run
+    xs = [x + rng.normal(scale=0.05 * D0, size=x.shape) for _ in range(3)]
+    rho3 = ops.summation_density_triple(*xs, mass, n, *lst, H, norm)
+    for xi, r in zip(xs, rho3):
+        assert np.array_equal(r, ops.summation_density(xi, mass, n, *lst, H, norm))
+
+    u, v = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
+    rho = rho3[0]
+    skip = rng.random(n) < 0.25
+    S, gS, count, du, dv = ops.wet_support_and_divergence(x, u, v, rho, mass, vol, skip, n, *lst, H, norm)
+    d = x[:, None, :] - x[None, :, :]
+    r = np.linalg.norm(d, axis=2)
+    pair = (r > 0) & (r < 2 * H) & ~skip[None, :]
+    w = np.where(pair, np.vectorize(w_cubic)(r, H, norm), 0.0)
+    f = np.where(pair, np.vectorize(dwdr_cubic)(r, H, norm) / np.where(r > 0, r, 1.0), 0.0)  # grad_a W = f r_ab
+    assert np.allclose(S, vol * w_cubic(0.0, H, norm) + w @ vol, rtol=1e-12)
+    assert np.allclose(gS, np.einsum("ab,b,abk->ak", f, vol, d), rtol=1e-10, atol=1e-12 * np.abs(gS).max())
+    assert np.array_equal(count, pair.sum(axis=1))
+    for field, div in ((u, du), (v, dv)):
+        ref = np.einsum("ab,b,abk,abk->a", f, mass, field[None, :, :] - field[:, None, :], d) / rho
+        assert np.allclose(div, ref, rtol=1e-10, atol=1e-12 * np.abs(ref).max())
+    assert skip.any() and count.min() > 0  # not a vacuous test: every centre has wet neighbours

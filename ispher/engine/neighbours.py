@@ -129,6 +129,23 @@ def build_neighbour_list(x, n_centre, cutoff):
     return offsets, _compact(buf, offsets)
 
 
+@jit
+def largest_displacement(x, x_ref):
+    """The largest distance between a particle's position in ``x`` and in ``x_ref`` (0 for none): the
+    Verlet test of a list built at ``x_ref`` (valid while it is under half the skin). One pass, no
+    temporaries (the numpy form took 0.11 ms per call on the D0 = 0.004 m dam break, four calls a step)."""
+    d2 = 0.0
+    for i in range(x.shape[0]):
+        dx = x[i, 0] - x_ref[i, 0]
+        dy = x[i, 1] - x_ref[i, 1]
+        v = dx * dx + dy * dy
+        if v > d2:
+            d2 = v
+        elif v != v:  # not finite: as numpy's max, so that the list is rebuilt (and the guards see it)
+            return np.nan
+    return np.sqrt(d2)
+
+
 def cell_order(x, cutoff):
     """Permutation that sorts the particles of ``x`` by cell (row-major), for memory locality."""
     x = np.ascontiguousarray(x, dtype=np.float64)

@@ -48,16 +48,18 @@ def summation_density(x, mass, n_centre, offsets, indices, h, norm):
 
 
 @jit_parallel
-def summation_density_pair(x1, x2, mass, n_centre, offsets, indices, h, norm):
-    """:func:`summation_density` at two arrangements ``x1``, ``x2`` of the same particles in one pass over
-    the neighbour list (valid for both); each result equals a separate call's bit for bit."""
+def summation_density_triple(x1, x2, x3, mass, n_centre, offsets, indices, h, norm):
+    """:func:`summation_density` at three arrangements ``x1``, ``x2``, ``x3`` of the same particles in one pass
+    over the neighbour list (valid for all three); each result equals a separate call's bit for bit."""
     rho1 = np.empty(n_centre)
     rho2 = np.empty(n_centre)
+    rho3 = np.empty(n_centre)
     w0 = w_cubic(0.0, h, norm)
     cut2 = support2(h)
     for a in prange(n_centre):
         s1 = mass[a] * w0
         s2 = mass[a] * w0
+        s3 = mass[a] * w0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
             dx = x1[a, 0] - x1[b, 0]
@@ -70,26 +72,29 @@ def summation_density_pair(x1, x2, mass, n_centre, offsets, indices, h, norm):
             r2 = dx * dx + dy * dy
             if r2 < cut2:
                 s2 += mass[b] * w_cubic(np.sqrt(r2), h, norm)
+            dx = x3[a, 0] - x3[b, 0]
+            dy = x3[a, 1] - x3[b, 1]
+            r2 = dx * dx + dy * dy
+            if r2 < cut2:
+                s3 += mass[b] * w_cubic(np.sqrt(r2), h, norm)
         rho1[a] = s1
         rho2[a] = s2
-    return rho1, rho2
+        rho3[a] = s3
+    return rho1, rho2, rho3
 
 
 @jit_parallel
-def velocity_and_position_divergence(x, u, rho, mass, volume, n_centre, offsets, indices, h, norm):
-    """Velocity divergence and position divergence of every centre.
+def position_divergence(x, volume, n_centre, offsets, indices, h, norm):
+    """The position divergence of Lee et al. (2008), ``(div r)_a = -sum_b V_b r_ab . grad_a W_ab``.
 
-    ``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` (difference form,
-    consistent with thesis eq. 2.22-2.23), and the position divergence of Lee et al.
-    (2008) ``(div r)_a = -sum_b V_b r_ab . grad_a W_ab``, which is ~2 in the 2D interior
-    whatever the compaction (it uses the neighbours' own volumes) and about 1 on a flat
-    free surface; thesis section 3.6.2 cites it as a surface criterion.
+    It is ~2 in the 2D interior whatever the compaction (it uses the neighbours' own volumes)
+    and about 1 on a flat free surface; thesis section 3.6.2 cites it as a surface criterion.
+    The velocity divergence at the same positions comes from :func:`wet_support_and_divergence`,
+    once the dry boundary particles are known.
     """
-    div_u = np.empty(n_centre)
     div_r = np.empty(n_centre)
     cut2 = support2(h)
     for a in prange(n_centre):
-        su = 0.0
         sr = 0.0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
@@ -102,28 +107,44 @@ def velocity_and_position_divergence(x, u, rho, mass, volume, n_centre, offsets,
             if r <= 0.0:
                 continue
             f = dwdr_cubic(r, h, norm) / r  # grad_a W_ab = f * r_ab
-            su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
             sr -= volume[b] * (dx * dx + dy * dy) * f
-        div_u[a] = su / rho[a]
         div_r[a] = sr
-    return div_u, div_r
+    return div_r
 
 
 @jit_parallel
-def density_and_divergence(x, u, mass, n_centre, offsets, indices, h, norm):
-    """Summation density and velocity divergence in one pass (for the after-correction diagnostics)."""
+def density_divergence_and_wall_side(x, u, mass, n_fluid, n_centre, offsets, indices, h, norm, wall_of, wall_normal,
+                                     wall_normal2):
+    """The after-correction diagnostics in one pass: the summation density and the velocity divergence of
+    every centre (thesis eq. 4.2, 5.2), and each fluid particle's signed distance from the wall line at its
+    nearest boundary particle.
+
+    The side: ``wall_of[j - n_fluid]`` maps any boundary particle ``j`` to its wall particle,
+    ``wall_normal`` (per wall particle, unit, into the fluid). A negative value means the particle
+    sits behind a wall: it crossed it. ``+inf`` when no boundary particle is in the list. At a
+    convex corner (``wall_normal2`` differs) the solid is behind both segments, so the distance is
+    the larger of the two. The nearest boundary particle is the one :func:`_nearest_wall_particle`
+    finds (ties to the first in list order).
+    """
     rho = np.empty(n_centre)
     div_u = np.empty(n_centre)
+    side = np.full(n_fluid, np.inf)
     w0 = w_cubic(0.0, h, norm)
     cut2 = support2(h)
     for a in prange(n_centre):
         s = mass[a] * w0
         su = 0.0
+        fluid = a < n_fluid
+        best = np.inf
+        bbest = -1
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
             r2 = dx * dx + dy * dy
+            if fluid and b >= n_fluid and r2 < best:  # the nearest boundary particle, as _nearest_in_range
+                best = r2
+                bbest = b
             if r2 >= cut2:
                 continue
             r = np.sqrt(r2)
@@ -133,7 +154,14 @@ def density_and_divergence(x, u, mass, n_centre, offsets, indices, h, norm):
                 su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
         rho[a] = s
         div_u[a] = su / s
-    return rho, div_u
+        if bbest >= 0:
+            w = wall_of[bbest - n_fluid]
+            rx = x[a, 0] - x[w, 0]
+            ry = x[a, 1] - x[w, 1]
+            i = w - n_fluid
+            side[a] = max(rx * wall_normal[i, 0] + ry * wall_normal[i, 1],
+                          rx * wall_normal2[i, 0] + ry * wall_normal2[i, 1])
+    return rho, div_u, side
 
 
 @jit_parallel
@@ -224,34 +252,12 @@ def _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of):
 
 
 @jit_parallel
-def nearest_boundary_side(x, n_fluid, n_centre, offsets, indices, wall_of, wall_normal, wall_normal2):
-    """Signed distance of every fluid particle from the wall line at its nearest boundary particle.
-
-    ``wall_of[j - n_fluid]`` maps any boundary particle ``j`` to its wall particle,
-    ``wall_normal`` (per wall particle, unit, into the fluid). A negative value means
-    the particle sits behind a wall: it crossed it. ``+inf`` when no boundary
-    particle is in range. At a convex corner (``wall_normal2`` differs) the solid is
-    behind both segments, so the distance is the larger of the two.
-    """
-    side = np.full(n_fluid, np.inf)
-    for a in prange(n_fluid):
-        wbest = _nearest_wall_particle(x, a, n_fluid, offsets, indices, wall_of)
-        if wbest >= 0:
-            w = wbest - n_fluid
-            rx = x[a, 0] - x[wbest, 0]
-            ry = x[a, 1] - x[wbest, 1]
-            side[a] = max(rx * wall_normal[w, 0] + ry * wall_normal[w, 1],
-                          rx * wall_normal2[w, 0] + ry * wall_normal2[w, 1])
-    return side
-
-
-@jit_parallel
 def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, wall_normal2, line_offset, min_distance):
     """Put fluid particles closer than ``min_distance`` to a wall line back at that distance.
 
     The wall line lies ``line_offset`` (half the wall spacing) in front of the wall
     particles; the distance is measured along the normal of the nearest boundary
-    particle's wall particle (as :func:`nearest_boundary_side`). A corrected particle
+    particle's wall particle (as :func:`density_divergence_and_wall_side`). A corrected particle
     also loses its velocity component into the wall (fixed walls). Returns a flag per
     fluid particle (1 = corrected). Not a physical model: a last-resort contact that
     keeps a particle which the pressure did not stop from tunnelling through the dummy
@@ -287,41 +293,6 @@ def wall_contact(x, u, n_fluid, offsets, indices, wall_of, wall_normal, wall_nor
                 u[a, 1] -= un * ny
             hit[a] = 1
     return hit
-
-
-def velocity_divergence_wet(x, u, rho, mass, skip, n_centre, offsets, indices, h, norm):
-    """``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` over the neighbours not skipped."""
-    return velocity_divergence_wet_pair(x, u, u, rho, mass, skip, n_centre, offsets, indices, h, norm)[0]
-
-
-@jit_parallel
-def velocity_divergence_wet_pair(x, u, v, rho, mass, skip, n_centre, offsets, indices, h, norm):
-    """``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` over the neighbours not skipped, of two
-    velocity fields ``u``, ``v`` in one pass (the same sums as one field at a time)."""
-    div_u = np.empty(n_centre)
-    div_v = np.empty(n_centre)
-    cut2 = support2(h)
-    for a in prange(n_centre):
-        su = 0.0
-        sv = 0.0
-        for k in range(offsets[a], offsets[a + 1]):
-            b = indices[k]
-            if skip[b]:
-                continue
-            dx = x[a, 0] - x[b, 0]
-            dy = x[a, 1] - x[b, 1]
-            r2 = dx * dx + dy * dy
-            if r2 >= cut2:
-                continue
-            r = np.sqrt(r2)
-            if r <= 0.0:
-                continue
-            f = dwdr_cubic(r, h, norm) / r
-            su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
-            sv += mass[b] * ((v[b, 0] - v[a, 0]) * dx + (v[b, 1] - v[a, 1]) * dy) * f
-        div_u[a] = su / rho[a]
-        div_v[a] = sv / rho[a]
-    return div_u, div_v
 
 
 @jit_parallel
@@ -388,23 +359,35 @@ def near_flagged(x, flag, n_fluid, n_centre, offsets, indices, radius):
 
 
 @jit_parallel
-def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
-    """Shepard sum, its gradient and the neighbour count over the kernel support present around each centre.
+def wet_support_and_divergence(x, u, v, rho, mass, volume, skip, n_centre, offsets, indices, h, norm):
+    """The kernel support present around each centre, and the velocity divergence of two fields, in one pass
+    over the neighbours not skipped (``skip[b]``: absent).
 
-    ``S_a = sum_b V_b W_ab`` (self included; 1 with full support),
-    ``grad S_a = sum_b V_b grad_a W_ab``, which points into the fluid where the support
-    is cut by a free surface, and the number of neighbours within 2h (self excluded; 20 on a
-    full square lattice at h = 1.3 D0). Neighbours with ``skip[b]`` set are absent.
+    Support: the Shepard sum ``S_a = sum_b V_b W_ab`` (self included; 1 with full support),
+    ``grad S_a = sum_b V_b grad_a W_ab``, which points into the fluid where the support is cut
+    by a free surface, and the number of neighbours within 2h (self excluded; 20 on a full
+    square lattice at h = 1.3 D0).
+
+    Divergence: ``(div u)_a = (1/rho_a) sum_b m_b (u_b - u_a) . grad_a W_ab`` (difference form,
+    consistent with thesis eq. 2.22-2.23), and the same of ``v``. Every sum runs in list order
+    as a pass of its own would, so each result is the same bit for bit.
+
+    Returns ``(S, grad S, count, div u, div v)``.
     """
     sh = np.zeros(n_centre)
     gs = np.zeros((n_centre, 2))
     count = np.zeros(n_centre, np.int64)
+    div_u = np.empty(n_centre)
+    div_v = np.empty(n_centre)
     w0 = w_cubic(0.0, h, norm)
     cut2 = support2(h)
     for a in prange(n_centre):
         s = volume[a] * w0
         gx = 0.0
         gy = 0.0
+        su = 0.0
+        sv = 0.0
+        c = 0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
             if skip[b]:
@@ -415,17 +398,26 @@ def support_moments(x, volume, skip, n_centre, offsets, indices, h, norm):
             if r2 >= cut2:
                 continue
             r = np.sqrt(r2)
-            if r <= 0.0 or r >= 2.0 * h:
+            if r <= 0.0:
+                continue
+            dw = dwdr_cubic(r, h, norm)
+            f = dw / r  # grad_a W_ab = f * r_ab
+            su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
+            sv += mass[b] * ((v[b, 0] - v[a, 0]) * dx + (v[b, 1] - v[a, 1]) * dy) * f
+            if r >= 2.0 * h:
                 continue
             s += volume[b] * w_cubic(r, h, norm)
-            f = volume[b] * dwdr_cubic(r, h, norm) / r
-            gx += f * dx
-            gy += f * dy
-            count[a] += 1
+            fv = volume[b] * dw / r
+            gx += fv * dx
+            gy += fv * dy
+            c += 1
         sh[a] = s
         gs[a, 0] = gx
         gs[a, 1] = gy
-    return sh, gs, count
+        count[a] = c
+        div_u[a] = su / rho[a]
+        div_v[a] = sv / rho[a]
+    return sh, gs, count, div_u, div_v
 
 
 @jit
