@@ -8,7 +8,7 @@
 # Default: a sponge layer (Israeli & Orszag 1981), damping rate sigma = sigma_max (s/L)^2,
 # u <- u exp(-sigma dt); sigma_max = 5 /s gives exp(-sigma_max L / (3 c)) ~ 2 % over the
 # round trip (tools/sponge_1d.py: 2.7 % reflected in linear shallow water). Measured
-# (python tools/validate_solitary.py --reflection, README): reflected crest 14.4 % of the
+# (python tools/validate_solitary.py --reflection, docs/validation.md): reflected crest 14.4 % of the
 # incident (noise floor about 6 %), the thesis form 32.9 % in this 20 d zone and 64.9 % in
 # the 10 d one. The thesis form: --set waves.absorbing.0.form=thesis --set
 # waves.absorbing.0.sigma_max=null (f of eq. 3.28 every step).

@@ -20,7 +20,7 @@
 # Spray thrown over the 5 m walls by the breaking bore leaves the flow (guards.escaped: remove);
 # before the spray rule (ISPHStep.SPRAY_SUPPORT) and this key the run stopped at 8.06 s and
 # 9.35 s on such particles. With them it reaches 19.5 s: the bore hits the wall at 13.5 s
-# (README, issue 4).
+# (docs/validation.md, issue 4).
 name: tsunami_bore_robertson
 description: Solitary wave shoaling over a 1:12 slope onto a reef and hitting a vertical wall (thesis 5.3).
 particles:

@@ -1,7 +1,7 @@
 """alpha = 0 has no density term: a clump (two particles 0.5 D0 apart) is separated only by the
 shift, and ISPHStep.SHIFT_CLUMP shifts such particles harder (alpha = 0 only). Without it the
 Hu & Kashiwagi dam break at D0 = 0.004 m and alpha = 0 blew up at 0.80 s in a clump at 0.48-0.65 D0
-spacing (README); with it that run completes 1 s."""
+spacing (docs/validation.md); with it that run completes 1 s."""
 import numpy as np
 import pytest
 

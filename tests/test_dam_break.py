@@ -3,7 +3,7 @@ no particle crosses a wall, and the first impact at probe A comes when the exper
 (exp 1576.9 Pa at 0.348 s, +-0.04 s allowed at 12 particles over the column height) and is at
 least 60 % of its height. KNOWN ERROR, not hidden: the coarse run's raw wall pressure has
 single-step spikes of up to ~4x the experimental peak at impact, so no upper bound is
-asserted here; the full-resolution comparison is tools/validate_dam_break.py (README)."""
+asserted here; the full-resolution comparison is tools/validate_dam_break.py (docs/validation.md)."""
 import numpy as np
 import pytest
 

@@ -335,7 +335,7 @@ def coarse_solitary():
 
 def test_solitary_celerity_coarse(coarse_solitary):
     """D0 = d/10 (A = 2 D0): celerity fitted over the gauges 4 d .. 8 d ahead within 4 % of
-    sqrt(g (d + A)) (the validation tool at d/15: see README). The crest of the stacked start is
+    sqrt(g (d + A)) (the validation tool at d/15: see docs/validation.md). The crest of the stacked start is
     uneven (single-gauge crest times scatter by up to 0.08 s, heights by -2 .. +30 %): over 2 d .. 8 d
     the times of the largest samples gave +0.6 %, +1.5 %, +3.1 % and +7.0 % in four runs that differ
     only by round-off in the PPE solve, and over 4 d .. 8 d -7.4 % and -5.0 % in two of them. The
@@ -358,7 +358,7 @@ def test_solitary_celerity_coarse(coarse_solitary):
 
 def test_paddle_makes_the_target_wave_coarse():
     """Goring paddle at D0 = d/10: crest 5 d from the paddle within 8 % of A (the validation
-    tool at d/15 gives the figure of the README); no fluid particle ever behind the paddle."""
+    tool at d/15 gives the figure of docs/validation.md); no fluid particle ever behind the paddle."""
     from ispher.case import load_case
     from ispher.simulation import Simulation
     from ispher.waves.gauges import crest

@@ -11,7 +11,7 @@ every step of dt. Prints the same measures as ``validate_solitary.py --reflectio
 particle noise here, so no smoothing and no reference run): the reflected crest above its
 running mean over 12/(kc), and the largest later elevation (which holds the wave's volume
 coming back, at least 2A/(k L_tank) in a closed tank). Non-dispersive and linear: it
-predicts reflection from the rate's profile, not the SPH answer (README has both).
+predicts reflection from the rate's profile, not the SPH answer (docs/validation.md has both).
 """
 import argparse
 import math

@@ -255,7 +255,7 @@ class Turbulence(_Model):
         "at the wall's velocity, as the thesis) or 'none' (the SPS terms see the fluid only: no "
         "turbulent wall shear; the laminar term keeps the no-slip condition). At D0 = 0.01 m in the "
         "Hu & Kashiwagi dam break, 92 % of the SPS dissipation sits in the first fluid row over the "
-        "floor with 'no_slip' and slows the surge (README).")
+        "floor with 'no_slip' and slows the surge (docs/validation.md).")
 
 
 class Physics(_Model):

@@ -26,7 +26,7 @@ its height per pass, ``exp(-sigma_max L_d / ((n + 1) c))`` over the round trip t
 wall and back; what it reflects comes from the rate's gradient, small when sigma rises
 over a length longer than the wave and sigma stays below the wave's frequency near the
 entry (tools/sponge_1d.py, linear shallow water, puts sigma_max = 5 /s, n = 2, L_d = 20 d
-at 2.7 % reflected; the SPH case measures 14 %, README). ``components`` damps only the
+at 2.7 % reflected; the SPH case measures 14 %, docs/validation.md). ``components`` damps only the
 horizontal or only the vertical velocity instead of both (for either form).
 """
 from __future__ import annotations
