@@ -135,6 +135,7 @@ class Simulation:
         self._stop_requested = False
         self._warned_crossing = False
         self._warned_removed = False
+        self._warned_stroke = False
         self._frame_t = None  # time of the last particle frame written
         self.checkpoint_t = None  # time of the checkpoint in out_dir, if any
         if resume:
@@ -297,6 +298,14 @@ class Simulation:
                     print(f"ispher: warning: {report.new_crossings} fluid particles crossed a wall at "
                           f"t = {self.t:.5f} s (guards.wall_crossing: warn; the count is summary.json "
                           "wall_crossings)", file=sys.stderr)
+                waves = self.stepper.waves
+                if waves is not None and waves.absorber is not None and waves.absorber.stopped_at is not None \
+                        and not self._warned_stroke:
+                    self._warned_stroke = True
+                    print(f"ispher: warning: the absorbing wall reached its stroke "
+                          f"(waves.absorber.stroke = {waves.absorber.stroke} m) at t = "
+                          f"{waves.absorber.stopped_at:.5f} s and stands there: it reflects like a fixed wall "
+                          "while it does", file=sys.stderr)
                 self.progress.update(t=self.t, dt=dt, step=self.n_steps, iters=report.ppe_iterations)
                 if self.out_dir is not None and self.t >= self.next_checkpoint - 1e-12:
                     self.save_checkpoint()
@@ -342,7 +351,7 @@ class Simulation:
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),
                    "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0,
-                   "numba_threads": _numba_threads()})
+                   "numba_threads": _numba_threads(), **self._absorber_summary()})
         if self.out_dir is not None:
             write_summary(self.out_dir / "summary.json", summary)
         return RunResult(status, reason, summary, self.out_dir)
@@ -403,6 +412,15 @@ class Simulation:
         if probe_csv is not None:
             probe_csv.write_row(self.t, values)
         self.probe_s += time.perf_counter() - t0
+
+    def _absorber_summary(self) -> dict:
+        """summary.json's ``absorber``: the absorbing wall's final and largest displacement (m)."""
+        waves = self.stepper.waves
+        if waves is None or waves.absorber is None:
+            return {}
+        a = waves.absorber
+        return {"absorber": {"displacement_m": a.X, "largest_displacement_m": a.X_max,
+                             "velocity_m_s": a.V, "stroke_reached_at_s": a.stopped_at}}
 
     def _record_diag(self, diag_csv, dt, r):
         row = [dt, r.E_den, r.E_div, r.ppe_iterations, r.ppe_residual, r.n_free_surface, r.v_max,

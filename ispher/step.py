@@ -365,7 +365,7 @@ class ISPHStep:
         preconditions with the same hierarchy and repeats the uninterrupted run."""
         x_ref = self._x_ref if self._nlist is not None else np.zeros((0, 2))
         return {"x_ref": x_ref, "rebuilds": self._rebuilds, "rest_speed": self.rest_speed,
-                **self.solver.reuse_state()}
+                **self.solver.reuse_state(), **(self.waves.resume_state() if self.waves is not None else {})}
 
     def restore_resume_state(self, state) -> None:
         x_ref = np.asarray(state["x_ref"], float)
@@ -376,6 +376,8 @@ class ISPHStep:
         self._x_ref = x_ref.copy() if x_ref.size else None
         if "ppe_counters" in state:
             self.solver.restore_reuse_state(state)
+        if self.waves is not None:
+            self.waves.restore_resume_state(state)
 
     def maybe_resort(self):
         """Sort the fluid block by cell for memory locality (call between steps)."""

@@ -412,7 +412,7 @@ def test_structure_placed_by_elevation():
     ("solitary_runup_house", ["geometry.structures.0.elevation=1.89"]),
     ("solitary_runup", []), ("tsunami_bore_robertson", []), ("solitary_flat", []), ("solitary_paddle", []),
     ("solitary_absorbing", []), ("solitary_violent_slope", []), ("solitary_paddle_travel", []),
-    ("solitary_absorbing_paddle", [])])
+    ("solitary_absorbing_paddle", []), ("solitary_absorbing_wall", [])])
 def test_wave_cases_run_a_few_steps(name, sets):
     """A few steps of each wave case: no failure, no crossing, and no particle faster than
     twice the initial speed (a fluid lattice squeezed against a sloping wall or trapped in a

@@ -3,6 +3,7 @@
     python tools/validate_solitary.py [--out out/validate_solitary] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_solitary.py --reflection [--baseline]   (cases/solitary_absorbing.yaml)
     python tools/validate_solitary.py --reflection --paddle       (cases/solitary_absorbing_paddle.yaml)
+    python tools/validate_solitary.py --reflection --absorber     (cases/solitary_absorbing_wall.yaml)
     python tools/validate_solitary.py --paddle                    (cases/solitary_paddle.yaml)
     python tools/validate_solitary.py --paddle --travel           (cases/solitary_paddle_travel.yaml)
 
@@ -18,13 +19,20 @@ wave is G_ref minus the reference's G_ref, both smoothed by a Gaussian of 0.5/(k
 gauge records the surface's particle noise: +-D0/3 at periods near 0.5 s with nothing
 reflected); its crest above its own running mean over 12/(kc) (twice the wave's
 duration), after the incident wave has gone (k c (t - t_crest) > 3), over the smoothed
-incident crest is the reflection (goal under 5 %). Also printed: the noise floor (the two
+incident crest is the reflection (goal under 5 %). Also printed: the largest reflected
+elevation in the echo's window (from the echo of the zone's start line, at c, to that of its
+end wall, at sqrt(g d), widened by 3/(kc) each way: where the incident wave's reflection
+passes G_ref; later, the two runs have gone out of step and their difference holds both runs'
+surface noise), the noise floor (the two
 runs' difference before any reflection can arrive, the reference's own later
-elevations), the largest reflected elevation, which holds the wave's volume returning
+elevations, and this run's own), the largest reflected elevation, which holds the wave's volume returning
 from the zone (a closed tank settles 2A/(k L_tank) above still water, printed, which no
 zone can remove), and the first issue-4 measure (the largest raw elevation at G_ref
 after the incident wave). ``--baseline``
-runs the same without the absorbing zone (the end wall reflects). ``--paddle``: the wave made by Goring's piston law, its height
+runs the same without the absorbing zone (the end wall reflects). ``--reflection --absorber``: the paddle's
+wave into the active absorbing wall of cases/solitary_absorbing_wall.yaml instead of a zone, measured the
+same way against the same reference (the paddle case's: the wave at G_ref is the same until something
+returns); with ``--baseline`` that wall stands still. ``--paddle``: the wave made by Goring's piston law, its height
 at the gauge 5 d from the paddle against the target A (goal within 5 %) and its shape
 against sech^2. ``--paddle --travel``: the same paddle in a 4 m flume with gauges 2, 5, 10 and 15 d from it;
 the crest height after 10 d of travel (G15d over G5d; goal: loss under 5 %) and the celerity over G5d..G15d
@@ -124,16 +132,28 @@ def flat(args, out):
     return case, rows
 
 
-def extended(case, length):
-    """--set overrides that lengthen the tank (and the fluid blocks reaching its far end) to ``length``."""
+def extended(case, length, absorber_wall=None):
+    """--set overrides that lengthen the tank (and the fluid blocks reaching its far end) to ``length``.
+    An absorbing wall (named ``absorber_wall``) goes: the fluid blocks ending at its face reach the new far end."""
     tank = case.geometry.tank
     if tank is None:
         raise SystemExit("--reflection needs a case with geometry.tank (the reference run lengthens it)")
     sets = [f"geometry.tank.length={length!r}"]
+    ends = [tank.length]
+    if absorber_wall is not None:
+        ends.append(wall_line(case, absorber_wall))
+        kept = [w for w in case.geometry.walls if w.name != absorber_wall]
+        sets += ["waves.absorber=null", "geometry.walls=" + json.dumps(
+            [{"name": w.name, "points": [list(p) for p in w.points]} for w in kept])]
     for i, b in enumerate(case.geometry.fluid_blocks):
-        if abs(b.origin[0] + b.size[0] - tank.length) < 1e-9:
+        if any(abs(b.origin[0] + b.size[0] - e) < 1e-9 for e in ends):
             sets.append(f"geometry.fluid_blocks.{i}.size=[{length - b.origin[0]!r},{b.size[1]!r}]")
     return sets
+
+
+def wall_line(case, name) -> float:
+    """x (m) of the first point of the wall ``name`` (a piston's initial position)."""
+    return next(w for w in case.geometry.walls if w.name == name).points[0][0]
 
 
 def paddle_line(case) -> float:
@@ -162,9 +182,13 @@ def reflection(args, out, baseline):
     from ispher.waves.gauges import crest, reflected_crest, reflected_height, smooth
     from ispher.waves.solitary import celerity, wave_number
 
-    case_file = ROOT / "cases" / ("solitary_absorbing_paddle.yaml" if args.paddle else "solitary_absorbing.yaml")
-    sets = list(args.set) + (["waves.absorbing=[]"] if baseline else [])
+    case_file = ROOT / "cases" / ("solitary_absorbing_wall.yaml" if args.absorber else
+                                  "solitary_absorbing_paddle.yaml" if args.paddle else "solitary_absorbing.yaml")
+    sets = list(args.set) + ((["waves.absorber=null"] if args.absorber else ["waves.absorbing=[]"]) if baseline
+                             else [])
     case = load_case(case_file, overrides=sets)
+    # the absorbing wall (held still by --baseline) and the dry tank behind it go from the reference
+    absorber_wall = load_case(case_file, overrides=list(args.set)).waves.absorber.wall if args.absorber else None
     A, d, crest_x = source_wave(case)
     g = float(np.linalg.norm(case.fluid.gravity))
     c, k = celerity(A, d, g), wave_number(A, d)
@@ -172,8 +196,9 @@ def reflection(args, out, baseline):
     ref = next(p for p in case.probes if p.name == "G_ref")
     t_inc = (ref.x - crest_x) / c
     xs = np.concatenate([pts[:, 0] for _, pts in wall_polylines(case)])
-    tank = float(xs.max() - xs.min())
-    x_far = float(xs.max())
+    # the flume ends at its absorbing wall, if it has one (the dry tank behind it holds its stroke)
+    x_far = wall_line(case, absorber_wall) if args.absorber else float(xs.max())
+    tank = float(x_far - xs.min())
     t_end = case.time.end
     # the reference: no zone, the tank long enough that its far end's echo reaches G_ref after t_end
     d0 = case.particles.spacing
@@ -181,10 +206,10 @@ def reflection(args, out, baseline):
     # fastest) reaches G_ref after t_end: 2 (x_far - x_g) - 3/k >= c (t_end - t_inc)
     need = ref.x + (c * (t_end - t_inc) + 3.0 / k) / 2.0
     length_ref = math.ceil((need - float(xs.min())) / d0) * d0
-    ref_sets = [x for x in args.set if not x.startswith("waves.absorbing")] + ["waves.absorbing=[]"] + \
-        extended(case, length_ref)
+    ref_sets = [x for x in args.set if not x.startswith("waves.absorb")] + ["waves.absorbing=[]"] + \
+        extended(case, length_ref, absorber_wall)
     ref_out = Path(args.reference) if args.reference else \
-        ROOT / "out" / ("validate_solitary_reflection_reference" + ("_paddle" if args.paddle else ""))
+        ROOT / "out" / ("validate_solitary_reflection_reference" + ("_paddle" if args.paddle or args.absorber else ""))
     ref_out.mkdir(parents=True, exist_ok=True)
     if not args.no_run:
         run_case(case_file, out, sets)
@@ -197,7 +222,7 @@ def reflection(args, out, baseline):
     from ispher.case import load_case as _load
     case_ref = _load(ref_out / "case.yaml")
     xs_ref = np.concatenate([pts[:, 0] for _, pts in wall_polylines(case_ref)])
-    if case_ref.waves is not None and case_ref.waves.absorbing:
+    if case_ref.waves is not None and (case_ref.waves.absorbing or case_ref.waves.absorber is not None):
         raise SystemExit(f"the reference in {ref_out} has an absorbing zone: --rerun-reference")
     if float(xs_ref.max()) < need - 1e-9:
         print(f"WARNING: the reference's tank ends at {xs_ref.max():.3f} m, short of {need:.3f} m: the front of "
@@ -215,7 +240,7 @@ def reflection(args, out, baseline):
     r = eta - eta_ref  # what the zone (and the end wall behind it) sent back
     tc, hc = crest(t, eta, t_max=t_inc + 1.5 / (k * c))
     after = 3.0 / (k * c)  # the incident wave's elevation has fallen to 1 % of A (k c |t - tc| = 3)
-    x0 = min((x_far - z.length for z in case.waves.absorbing if z.side == "right"), default=x_far)
+    x0 = min((float(xs.max()) - z.length for z in case.waves.absorbing if z.side == "right"), default=x_far)
     t_first = tc + 2.0 * (x0 - ref.x) / c - after  # the earliest a reflection can reach G_ref
     early = t < t_first
     window = 12.0 / (k * c)  # twice the wave's duration 6/(kc)
@@ -225,14 +250,27 @@ def reflection(args, out, baseline):
     h_old = reflected_height(t_raw, eta_raw, t_incident=tc_raw, t_after=after)
     rise = 2.0 * A / k / tank  # the wave's volume 2A/k spread over the closed tank
     t_echo = tc + 2.0 * (x_far - ref.x) / c0 + after  # the end wall's echo has passed G_ref
+    # the echo's window: where what the absorber sends back of the incident wave passes G_ref, from
+    # the echo of the zone's start line (at c, the fastest) to that of its end wall (at sqrt(g d), the
+    # slowest), widened by the pulse's half-length 3/(kc); for an absorbing wall start and end are its face
+    win = (tc + 2.0 * (x0 - ref.x) / c - after, tc + 2.0 * (x_far - ref.x) / c0 + after)
+    in_win = (t >= win[0]) & (t <= win[1])
+    h_win = float(r[in_win].max()) if in_win.any() else float("nan")
+    t_win = float(t[in_win][np.argmax(r[in_win])]) if in_win.any() else float("nan")
+    h_own = reflected_height(t, eta, t_incident=tc, t_after=after)  # this run's own later elevations
 
     def describe(z):
         if z.form == "sponge":
             return f"{z.side} L = {z.length} m sponge sigma_max = {z.sigma_max} 1/s power = {z.power}"
         return (f"{z.side} L = {z.length} m thesis beta = {z.beta} 1/m" +
                 (f" period = {z.period} s" if z.period is not None else " every step"))
-    what = "no absorbing zone (end wall)" if baseline else "absorbing zone " + ", ".join(
-        describe(z) for z in case.waves.absorbing)
+    if args.absorber:
+        ab = case.waves.absorber
+        what = (f"the absorbing wall at x = {x_far} m held still (a fixed end wall)" if baseline else
+                f"active absorbing wall at x = {x_far} m, law {ab.law}")
+    else:
+        what = "no absorbing zone (end wall)" if baseline else "absorbing zone " + ", ".join(
+            describe(z) for z in case.waves.absorbing)
     print(f"status {s['status']}  steps {s['n_steps']}  wall {s['wall_time_s']:.1f} s  t_end {s['t_end']:.3f} s  "
           f"fluid {s['n_fluid']}  boundary {s['n_boundary']}")
     print(f"reference (no zone, tank {length_ref:.3f} m): status {s_ref['status']}  steps {s_ref['n_steps']}  wall "
@@ -244,9 +282,19 @@ def reflection(args, out, baseline):
           f"elevation (nothing comes back there) {h_noise:.5f} m = {100 * h_noise / hc:.1f} %")
     print(f"  REFLECTED CREST (above its running mean over {window:.2f} s): {hw:.5f} m at {tw:.3f} s: "
           f"{100 * hw / hc:.1f} % of the incident height (goal under 5 %)")
+    print(f"  REFLECTED, IN THE ECHO'S WINDOW ({win[0]:.2f} .. {win[1]:.2f} s, where the incident wave's echo from "
+          f"the absorber passes G_ref): {h_win:.5f} m at {t_win:.3f} s: {100 * h_win / hc:.1f} % of the incident height")
+    print(f"  this run's own largest later elevation: {h_own:.5f} m = {100 * h_own / hc:.1f} % (the reference's: "
+          f"{100 * h_noise / hc:.1f} %)")
     print(f"  largest reflected elevation (crest plus the returning volume): {hr:.5f} m: {100 * hr / hc:.1f} %; "
           f"the closed tank of {tank:.2f} m settles {rise:.5f} m ({100 * rise / hc:.1f} %) above still water once the "
-          f"wave's volume 2A/k is spread over it, which no zone can remove")
+          f"wave's volume 2A/k is spread over it, which no zone can remove" +
+          (" (an absorbing wall can: it makes room for it)" if args.absorber and not baseline else ""))
+    if args.absorber and not baseline:
+        ab = s.get("absorber") or {}
+        print(f"  absorbing wall: displacement at the end {ab.get('displacement_m', float('nan')):.4f} m, largest "
+              f"{ab.get('largest_displacement_m', float('nan')):.4f} m (the wave's volume over the depth, 2A/(kd) = "
+              f"{2 * A / (k * d):.4f} m); stroke reached at {ab.get('stroke_reached_at_s')}")
     print(f"  (unsmoothed G_ref alone, largest later elevation over the raw incident crest: {h_old:.5f} m, "
           f"{100 * h_old / hc_raw:.1f} %; the measure of the first issue-4 runs)")
     if t[-1] < t_echo:
@@ -324,6 +372,8 @@ def main():
     ap.add_argument("--baseline", action="store_true", help="with --reflection: without the absorbing zone")
     ap.add_argument("--paddle", action="store_true", help="alone: the Goring paddle's wave; with --reflection: "
                     "the paddle's wave into the zone (cases/solitary_absorbing_paddle.yaml)")
+    ap.add_argument("--absorber", action="store_true", help="with --reflection: the paddle's wave into the "
+                    "active absorbing wall (cases/solitary_absorbing_wall.yaml)")
     ap.add_argument("--travel", action="store_true", help="with --paddle: the 4 m flume, 10 d of travel")
     ap.add_argument("--reference", default=None, help="with --reflection: folder of the reference run (no zone, "
                     "long tank; run there if missing), default out/validate_solitary_reflection_reference")
@@ -331,8 +381,8 @@ def main():
     args = ap.parse_args()
     name = ("reflection_baseline" if args.baseline else "reflection") if args.reflection else \
         ("paddle_travel" if args.travel else "paddle") if args.paddle else "flat"
-    if args.reflection and args.paddle:
-        name += "_paddle"
+    if args.reflection and (args.paddle or args.absorber):
+        name += "_absorber" if args.absorber else "_paddle"
     out = Path(args.out or ROOT / "out" / f"validate_solitary_{name}")
     out.mkdir(parents=True, exist_ok=True)
     if args.reflection:

@@ -30,7 +30,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
     "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Guards", "Probe",
-    "Waves", "Solitary", "Porous", "PorousZone", "PorousInterface", "Absorbing", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS", "Structure",
+    "Waves", "Solitary", "Porous", "PorousZone", "PorousInterface", "Absorbing", "Absorber", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS", "Structure",
     "structure_points",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
 ]
@@ -599,12 +599,40 @@ class Paddle(_Model):
     series: PaddleSeries | None = _field(None, "Displacement X(t) from a CSV time series.")
 
 
+class Absorber(_Model):
+    """An active absorbing wall: a named vertical wall moved in x by the surface elevation
+    measured in front of it, so that a long wave leaves through it (Schaeffer & Klopman 2000;
+    in SPH, Altomare et al. 2017). ``law: linear`` moves it at eta sqrt(g/d); ``law:
+    mass_flux`` at the depth-averaged velocity of a permanent wave, c eta/(d + eta) with
+    c = sqrt(g (d + eta)) (Goring's paddle law read backwards)."""
+
+    wall: str = _field(..., "Name of the wall (geometry.walls[].name) that moves: one vertical "
+                       "segment, the fluid on one side.", min_length=1, allowed="a wall name")
+    depth: PositiveReal = _field(..., "Still-water depth d in front of the wall.", unit="m")
+    law: Literal["linear", "mass_flux"] = _field(
+        "mass_flux", "Wall velocity from the measured elevation eta: 'linear' eta sqrt(g/d) "
+        "(linear shallow water), 'mass_flux' eta sqrt(g/(d + eta)) (exact at a solitary "
+        "wave's crest).")
+    gauge_distance: PositiveReal | None = _field(
+        None, "Where eta is read: this far in front of the wall's face, moving with it; null: "
+        "2h, the column gauge's reach, so the wall does not truncate it.", unit="m")
+    filter_time: Real | None = _field(
+        None, "Time constant of the first-order low-pass filter on eta; null: the gauge's "
+        "lead gauge_distance / sqrt(g d), which the filter's lag then cancels for the "
+        "incoming wave; 0: no filter.", unit="s", ge=0.0)
+    stroke: PositiveReal | None = _field(
+        None, "Largest displacement either way from the start; there the wall stops (and the "
+        "log says so); null: no limit.", unit="m")
+
+
 class Waves(_Model):
     """Wave generation and absorption; only what is given is built and run."""
 
     solitary: Solitary | None = _field(None, "Initial solitary wave profile; null for none.")
     paddle: Paddle | None = _field(None, "Moving piston wave maker; null for none.")
     absorbing: tuple[Absorbing, ...] = _field((), "Absorbing zones (at most one per side).")
+    absorber: Absorber | None = _field(None, "Active absorbing wall (a piston moved by the "
+                                       "elevation in front of it); null for none.")
 
 
 class PorousZone(_Model):
@@ -1248,6 +1276,20 @@ def _wave_problems(waves: Waves, geometry: Geometry | None, walls: _Walls | None
             if pad.wall not in names:
                 out.append((loc + ("wall",), f"= {pad.wall!r}: no such wall in geometry.walls "
                             f"({', '.join(repr(n) for n in names) or 'none'}; the tank cannot move)"))
+    absorber = waves.absorber
+    if absorber is not None and geometry is not None:
+        loc = ("waves", "absorber", "wall")
+        walls = {w.name: w for w in geometry.walls}
+        if absorber.wall not in walls:
+            out.append((loc, f"= {absorber.wall!r}: no such wall in geometry.walls "
+                        f"({', '.join(repr(n) for n in walls) or 'none'}; the tank cannot move)"))
+        elif pad is not None and pad.wall == absorber.wall:
+            out.append((loc, f"= {absorber.wall!r}: that wall is already the paddle (waves.paddle.wall)"))
+        else:
+            pts = walls[absorber.wall].points
+            if len(pts) != 2 or pts[0][0] != pts[1][0]:
+                out.append((loc, f"= {absorber.wall!r}: its points {[list(p) for p in pts]} are not one "
+                            "vertical segment [[x, y0], [x, y1]]; the absorber moves in x as a vertical piston"))
     sides: dict[str, int] = {}
     # the other form's keys are errors only when given a value of their own: a resolved case
     # (dump_case) writes every key, defaults included, and must read back

@@ -69,6 +69,14 @@ def probe_weights(tree, point, radius, d0, normals=None, dw=0.0):
     return idx.astype(np.int64), w
 
 
+def moving_walls(case) -> tuple[str, ...]:
+    """Names of the walls that move as pistons: the paddle, the absorbing wall."""
+    waves = case.waves
+    if waves is None:
+        return ()
+    return tuple(p.wall for p in (waves.paddle, waves.absorber) if p is not None)
+
+
 def build(case) -> tuple[Particles, Scene]:
     d0 = case.particles.spacing
     h = case.particles.smoothing_ratio * d0
@@ -79,9 +87,8 @@ def build(case) -> tuple[Particles, Scene]:
     norm = kernel_norm(h)
 
     polylines = wall_polylines(case)
-    paddle = case.waves.paddle if case.waves is not None else None
-    walls = build_walls(polylines, spacing=dw, n_layers=n_layers,
-                        moving=(paddle.wall,) if paddle is not None else ())
+    moving = moving_walls(case)
+    walls = build_walls(polylines, spacing=dw, n_layers=n_layers, moving=moving)
 
     xf = np.concatenate([block_lattice(b.origin, b.size, d0) for b in case.geometry.fluid_blocks])
     waves = case.waves
@@ -135,8 +142,8 @@ def build(case) -> tuple[Particles, Scene]:
             xf, amplitude=sol.amplitude, depth=sol.depth, crest_x=sol.crest_x, bed=sol.bed,
             g=float(np.linalg.norm(case.fluid.gravity)), formula=sol.velocity,
             sign=1.0 if sol.direction == "right" else -1.0)
-    if paddle is not None:  # the paddle's wall and dummy particles: kind MOVING (3)
-        wid = walls.names.index(paddle.wall)
+    for name in moving:  # a piston's (paddle, absorbing wall) wall and dummy particles: kind MOVING (3)
+        wid = walls.names.index(name)
         particles.kind[nf + np.flatnonzero(walls.wall_name == wid)] = MOVING
         particles.kind[nf + nw + np.flatnonzero(walls.dummy_wall_name == wid)] = MOVING
 

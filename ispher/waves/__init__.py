@@ -25,39 +25,56 @@ import numpy as np
 __all__ = ["runtime_waves", "WaveRuntime"]
 
 
+class _Piston:
+    """A wall moved rigidly in x: its wall and dummy particles, and each dummy's wall particle."""
+
+    def __init__(self, P, wall_index: int, scene):
+        walls = scene.walls
+        nf, nw = P.n_fluid, P.n_wall
+        self.index = np.concatenate([nf + np.flatnonzero(walls.wall_name == wall_index),
+                                     nf + nw + np.flatnonzero(walls.dummy_wall_name == wall_index)])
+        self.x0 = P.x[self.index, 0].copy()
+        self.dummy = nf + nw + np.flatnonzero(walls.dummy_wall_name == wall_index)
+        self.dummy_wall = P.wall_of[self.dummy - nf]
+        self.X = self.V = self.a = 0.0
+
+    def move(self, P, X: float, V: float, a: float) -> None:
+        self.X, self.V, self.a = X, V, a
+        P.x[self.index, 0] = self.x0 + X
+        P.u[self.index, 0] = V
+        P.u[self.index, 1] = 0.0
+
+
 class WaveRuntime:
     """The run-time part of ``case.waves`` for one built scene."""
 
     def __init__(self, case, particles, scene):
-        from ..particles import MOVING
-
         waves = case.waves
         P = particles
         self.rho0 = case.fluid.density
+        g = float(np.linalg.norm(case.fluid.gravity))
         self.motion = None
-        self.moving = np.zeros(0, np.int64)
+        self.paddle = None
+        self.absorber = None
+        self.absorber_wall = None
         self.absorbing = None
-        self.X = 0.0
-        self.V = 0.0
-        self.a = 0.0
+        names = [n for n, _ in scene.polylines]
         if waves.paddle is not None:
             from .paddle import GoringMotion, SeriesMotion
 
             pad = waves.paddle
             if pad.goring is not None:
                 gor = pad.goring
-                self.motion = GoringMotion(amplitude=gor.amplitude, depth=gor.depth,
-                                           g=float(np.linalg.norm(case.fluid.gravity)),
+                self.motion = GoringMotion(amplitude=gor.amplitude, depth=gor.depth, g=g,
                                            start_ratio=gor.start_ratio, t_end=case.time.end)
             else:
                 self.motion = SeriesMotion(pad.series.file)
-            nf = P.n_fluid
-            self.moving = nf + np.flatnonzero(P.kind[nf:] == MOVING)
-            self.x0 = P.x[self.moving, 0].copy()
-            nc = P.n_centre
-            dummies = np.flatnonzero(P.kind[nc:] == MOVING)
-            self.dummy = nc + dummies
-            self.dummy_wall = P.wall_of[nc - nf + dummies]
+            self.paddle = _Piston(P, names.index(pad.wall), scene)
+        if waves.absorber is not None:
+            self.absorber_wall, self.absorber = _absorber(waves.absorber, P, scene, names, g)
+        pistons = [p for p in (self.paddle, self.absorber_wall) if p is not None]
+        self.pistons = pistons
+        self.moving = np.concatenate([p.index for p in pistons]) if pistons else np.zeros(0, np.int64)
         if waves.absorbing:
             from .absorbing import AbsorbingZones
 
@@ -65,28 +82,70 @@ class WaveRuntime:
             self.absorbing = AbsorbingZones(waves.absorbing, float(xs.min()), float(xs.max()))
         self.P = P
 
+    @property
+    def X(self) -> float:
+        """The paddle's displacement (m)."""
+        return self.paddle.X if self.paddle is not None else 0.0
+
     def before_step(self, t: float, dt: float) -> None:
-        if self.motion is None:
-            return
-        self.X, self.V, self.a = self.motion(t + dt)
-        self.P.x[self.moving, 0] = self.x0 + self.X
-        self.P.u[self.moving, 0] = self.V
-        self.P.u[self.moving, 1] = 0.0
+        if self.paddle is not None:
+            self.paddle.move(self.P, *self.motion(t + dt))
+        if self.absorber is not None:
+            self.absorber_wall.move(self.P, *self.absorber.advance(t, dt))
 
     def dummy_pressure(self, p: np.ndarray, x: np.ndarray) -> None:
-        if self.motion is None or self.a == 0.0:
-            return
-        p[self.dummy] -= self.rho0 * self.a * (x[self.dummy, 0] - x[self.dummy_wall, 0])
+        for piston in self.pistons:
+            if piston.a != 0.0:
+                d = piston.dummy
+                p[d] -= self.rho0 * piston.a * (x[d, 0] - x[piston.dummy_wall, 0])
 
     def after_correction(self, x: np.ndarray, u: np.ndarray, dt: float) -> None:
         if self.absorbing is not None:
             nf = self.P.n_fluid
             self.absorbing.damp(x[:nf], u[:nf], dt)
 
+    def resume_state(self) -> dict:
+        """The absorbing wall's controller state (the paddle's law is a function of t)."""
+        if self.absorber is None:
+            return {}
+        return {**self.absorber.state(), "absorber_wall_a": np.float64(self.absorber_wall.a)}
+
+    def restore_resume_state(self, state) -> None:
+        if self.absorber is not None:
+            self.absorber.restore(state)
+            w = self.absorber_wall
+            w.X, w.V = self.absorber.X, self.absorber.V
+            w.a = float(state.get("absorber_wall_a", self.absorber.a))
+
+
+def _absorber(spec, P, scene, names, g):
+    """The absorbing wall's piston and its controller (:mod:`ispher.waves.absorber`)."""
+    from ..probes import GaugeProbe, column_kernel
+    from .absorber import ActiveAbsorber
+
+    w = names.index(spec.wall)
+    piston = _Piston(P, w, scene)
+    pts = np.asarray(scene.polylines[w][1], float)
+    face = float(pts[0, 0])
+    # fluid on the left of travel: a segment going up has the fluid on its -x side
+    direction = 1.0 if pts[1, 1] > pts[0, 1] else -1.0
+    distance = spec.gauge_distance if spec.gauge_distance is not None else 2.0 * scene.h
+    lead = distance / np.sqrt(g * spec.depth)
+    filter_time = spec.filter_time if spec.filter_time is not None else lead
+    s, w1 = column_kernel(scene.h)
+
+    def read(X: float) -> float:
+        gauge = GaugeProbe("absorber", face + X - direction * distance, 0.0, 0.0, s, w1, 2.0 * scene.h,
+                           scene.rho0)
+        return gauge.sample(P)
+
+    return piston, ActiveAbsorber(depth=spec.depth, g=g, law=spec.law, direction=direction,
+                                  filter_time=filter_time, stroke=spec.stroke, read=read)
+
 
 def runtime_waves(case, particles, scene) -> WaveRuntime | None:
-    """The wave hooks of a case, or None if it has no paddle and no absorbing zone."""
+    """The wave hooks of a case, or None if it has no paddle, no absorbing zone and no absorbing wall."""
     waves = case.waves
-    if waves is None or (waves.paddle is None and not waves.absorbing):
+    if waves is None or (waves.paddle is None and not waves.absorbing and waves.absorber is None):
         return None
     return WaveRuntime(case, particles, scene)
