@@ -453,18 +453,18 @@ class ISPHStep:
             rho_star = ops.summation_density(x_star, P.mass, nc, offsets, indices, h, norm)
         volume = self.volume0.copy()
         volume[:nf] = P.mass[:nf] / rho_star[:nf]
-        div_r = ops.position_divergence(x_star, volume, nc, offsets, indices, h, norm)
-        surface = rho_star < self.beta * rho0
-        surface[:nf] |= div_r[:nf] < self.div_r_min
         skip = self._dry_boundary(x_star, offsets, indices)
         # the velocity divergence over the wet neighbours, in the surface model's pass; with gravity's
-        # share of u* (for the hydrostatic balance, below) as its second field
+        # share of u* (for the hydrostatic balance, below) as its second field; and the position
+        # divergence of the surface test over all neighbours, with the volumes at r*
         u_g = u_star
         if self.WELL_BALANCED:
             u_g = np.zeros((n, 2))
             u_g[:nf] = g_share
-        support, grad_support, count, div_u, div_g = ops.wet_support_and_divergence(
-            x_star, u_star, u_g, rho_star, P.mass, self.volume0, skip, nc, offsets, indices, h, norm)
+        support, grad_support, count, div_u, div_g, div_r = ops.wet_support_and_divergence(
+            x_star, u_star, u_g, rho_star, P.mass, self.volume0, volume, skip, nc, offsets, indices, h, norm)
+        surface = rho_star < self.beta * rho0
+        surface[:nf] |= div_r[:nf] < self.div_r_min
         sf = self._surface_model(x_star, offsets, indices, surface, skip, support, grad_support, count)
         if coef is not None:
             sf["extra_diag"] *= coef  # the ghost terms of row a belong to div(c grad P): c_a

@@ -42,7 +42,8 @@ def test_divergence_of_linear_field(lattice):
     rho = ops.summation_density(x, mass, len(x), off, idx, H, norm)
     div_r = ops.position_divergence(x, mass / RHO0, len(x), off, idx, H, norm)
     skip = np.zeros(len(x), np.bool_)
-    div_u = ops.wet_support_and_divergence(x, u, u, rho, mass, mass / RHO0, skip, len(x), off, idx, H, norm)[3]
+    div_u = ops.wet_support_and_divergence(x, u, u, rho, mass, mass / RHO0, mass / RHO0, skip, len(x), off, idx, H,
+                                           norm)[3]
     assert np.allclose(div_u[inner], 0.8, rtol=1.5e-2)
     assert np.allclose(div_r[inner], 2.0, rtol=1.5e-2)  # Lee et al. (2008): 2 in the 2D interior
 
@@ -106,11 +107,12 @@ def test_a_list_with_a_skin_gives_the_sums_of_the_exact_support():
     dr_e = ops.position_divergence(x, mass / RHO0, n, *exact, H, norm)
     assert np.array_equal(dr_w, dr_e)
     skip = np.zeros(n, np.bool_)
-    s_w, g_w, c_w, du_w, dv_w = ops.wet_support_and_divergence(x, u, -u, rho_w, mass, mass / RHO0, skip, n, *wide, H,
-                                                               norm)
-    s_e, g_e, c_e, du_e, dv_e = ops.wet_support_and_divergence(x, u, -u, rho_e, mass, mass / RHO0, skip, n, *exact,
-                                                               H, norm)
+    s_w, g_w, c_w, du_w, dv_w, r_w = ops.wet_support_and_divergence(x, u, -u, rho_w, mass, mass / RHO0, mass / RHO0,
+                                                                    skip, n, *wide, H, norm)
+    s_e, g_e, c_e, du_e, dv_e, r_e = ops.wet_support_and_divergence(x, u, -u, rho_e, mass, mass / RHO0, mass / RHO0,
+                                                                    skip, n, *exact, H, norm)
     assert np.array_equal(s_w, s_e) and np.array_equal(g_w, g_e) and np.array_equal(c_w, c_e)
+    assert np.array_equal(r_w, dr_w) and np.array_equal(r_e, dr_w)
     assert np.array_equal(du_w, du_e) and np.array_equal(dv_w, dv_e) and np.array_equal(dv_w, -du_w)
     # and no pair within 2h was dropped: the neighbour counts within 2h are numpy's
     assert np.array_equal(c_w, np.bincount(centre[keep], minlength=n))
@@ -119,7 +121,8 @@ def test_a_list_with_a_skin_gives_the_sums_of_the_exact_support():
 def test_the_fused_passes_equal_their_sums_one_at_a_time():
     """The step's fused passes: three summation densities in one pass equal three passes bit for bit,
     and the wet support moments and divergences equal a brute-force sum over the pairs within 2h that
-    are not skipped (a quarter of the particles skipped at random)."""
+    are not skipped (a quarter of the particles skipped at random), while the position divergence in
+    the same pass, over all pairs, equals its own pass bit for bit."""
     from ispher.engine.kernel import dwdr_cubic, w_cubic
 
     rng = np.random.default_rng(7)
@@ -137,7 +140,10 @@ def test_the_fused_passes_equal_their_sums_one_at_a_time():
     u, v = rng.normal(size=(n, 2)), rng.normal(size=(n, 2))
     rho = rho3[0]
     skip = rng.random(n) < 0.25
-    S, gS, count, du, dv = ops.wet_support_and_divergence(x, u, v, rho, mass, vol, skip, n, *lst, H, norm)
+    vol_r = mass / rho
+    S, gS, count, du, dv, dr = ops.wet_support_and_divergence(x, u, v, rho, mass, vol, vol_r, skip, n, *lst, H, norm)
+    # the position divergence over every neighbour, skipped or not, is its own pass's bit for bit
+    assert np.array_equal(dr, ops.position_divergence(x, vol_r, n, *lst, H, norm))
     d = x[:, None, :] - x[None, :, :]
     r = np.linalg.norm(d, axis=2)
     pair = (r > 0) & (r < 2 * H) & ~skip[None, :]

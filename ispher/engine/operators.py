@@ -89,8 +89,8 @@ def position_divergence(x, volume, n_centre, offsets, indices, h, norm):
 
     It is ~2 in the 2D interior whatever the compaction (it uses the neighbours' own volumes)
     and about 1 on a flat free surface; thesis section 3.6.2 cites it as a surface criterion.
-    The velocity divergence at the same positions comes from :func:`wet_support_and_divergence`,
-    once the dry boundary particles are known.
+    The step sums it in :func:`wet_support_and_divergence`'s pass, bit for bit the same; this pass
+    of its own is the reference that fused one is tested against.
     """
     div_r = np.empty(n_centre)
     cut2 = support2(h)
@@ -359,9 +359,10 @@ def near_flagged(x, flag, n_fluid, n_centre, offsets, indices, radius):
 
 
 @jit_parallel
-def wet_support_and_divergence(x, u, v, rho, mass, volume, skip, n_centre, offsets, indices, h, norm):
+def wet_support_and_divergence(x, u, v, rho, mass, volume, volume_r, skip, n_centre, offsets, indices, h, norm):
     """The kernel support present around each centre, and the velocity divergence of two fields, in one pass
-    over the neighbours not skipped (``skip[b]``: absent).
+    over the neighbours not skipped (``skip[b]``: absent); and, over all neighbours, the position
+    divergence with the volumes ``volume_r`` (:func:`position_divergence`).
 
     Support: the Shepard sum ``S_a = sum_b V_b W_ab`` (self included; 1 with full support),
     ``grad S_a = sum_b V_b grad_a W_ab``, which points into the fluid where the support is cut
@@ -372,8 +373,9 @@ def wet_support_and_divergence(x, u, v, rho, mass, volume, skip, n_centre, offse
     consistent with thesis eq. 2.22-2.23), and the same of ``v``. Every sum runs in list order
     as a pass of its own would, so each result is the same bit for bit.
 
-    Returns ``(S, grad S, count, div u, div v)``.
+    Returns ``(S, grad S, count, div u, div v, div r)``.
     """
+    div_r = np.empty(n_centre)
     sh = np.zeros(n_centre)
     gs = np.zeros((n_centre, 2))
     count = np.zeros(n_centre, np.int64)
@@ -387,11 +389,10 @@ def wet_support_and_divergence(x, u, v, rho, mass, volume, skip, n_centre, offse
         gy = 0.0
         su = 0.0
         sv = 0.0
+        sr = 0.0
         c = 0
         for k in range(offsets[a], offsets[a + 1]):
             b = indices[k]
-            if skip[b]:
-                continue
             dx = x[a, 0] - x[b, 0]
             dy = x[a, 1] - x[b, 1]
             r2 = dx * dx + dy * dy
@@ -402,6 +403,9 @@ def wet_support_and_divergence(x, u, v, rho, mass, volume, skip, n_centre, offse
                 continue
             dw = dwdr_cubic(r, h, norm)
             f = dw / r  # grad_a W_ab = f * r_ab
+            sr -= volume_r[b] * (dx * dx + dy * dy) * f
+            if skip[b]:
+                continue
             su += mass[b] * ((u[b, 0] - u[a, 0]) * dx + (u[b, 1] - u[a, 1]) * dy) * f
             sv += mass[b] * ((v[b, 0] - v[a, 0]) * dx + (v[b, 1] - v[a, 1]) * dy) * f
             if r >= 2.0 * h:
@@ -417,7 +421,8 @@ def wet_support_and_divergence(x, u, v, rho, mass, volume, skip, n_centre, offse
         count[a] = c
         div_u[a] = su / rho[a]
         div_v[a] = sv / rho[a]
-    return sh, gs, count, div_u, div_v
+        div_r[a] = sr
+    return sh, gs, count, div_u, div_v, div_r
 
 
 @jit
