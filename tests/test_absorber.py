@@ -151,3 +151,27 @@ def test_a_resumed_run_moves_the_absorbing_wall_as_the_uninterrupted_one(tmp_pat
     assert a.X != 0.0 and a.datum == b.datum
     assert math.isclose(a.X, b.X, rel_tol=1e-9, abs_tol=1e-15) and math.isclose(a.V, b.V, rel_tol=1e-9, abs_tol=1e-15)
     np.testing.assert_allclose(resumed.particles.x, full.particles.x, rtol=0, atol=1e-12)
+
+
+def test_an_absorbing_wall_on_the_left_retreats_to_minus_x():
+    """The mirror image: a stacked solitary wave running left into an absorbing wall whose fluid lies on
+    its +x side (points going down). The wall moves to -x, by about the wave's volume over the depth
+    (the stacked start's wave is rougher than the paddle's: within 25 %; measured -14.6 % at D0 = d/6, to 3 s),
+    and no particle crosses it."""
+    from ispher.case import case_from_dict
+
+    data = {
+        "name": "absorber_left", "particles": {"spacing": 0.025},
+        "geometry": {"tank": {"length": 3.4, "height": 0.3},
+                     "walls": [{"name": "absorber", "points": [[0.6, 0.3], [0.6, 0.0]]}],
+                     "fluid_blocks": [{"origin": [0.6, 0.0], "size": [2.8, 0.15]}]},
+        "waves": {"solitary": {"amplitude": A, "depth": D, "crest_x": 2.4, "direction": "left"},
+                  "absorber": {"wall": "absorber", "depth": D, "stroke": 0.45}},
+        "time": {"end": 3.0}, "output": {"format": "none"},
+    }
+    sim = Simulation(case_from_dict(data, source="<test>"), progress=False)
+    assert sim.run().status == "ok"
+    S = 2.0 * A / (wave_number(A, D) * D)
+    ab = sim.stepper.waves.absorber
+    assert ab.direction == -1.0 and abs(-ab.X - S) < 0.25 * S, (ab.X, S)
+    assert sim.stepper.wall_crossings == 0
