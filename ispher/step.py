@@ -84,6 +84,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .engine import operators as ops
+from .engine.ghosts import ghost_terms
 from .engine.kernel import kernel_norm
 from .engine.neighbours import build_neighbour_list, cell_order, largest_displacement
 from .engine.turbulence import corrected_kernel_factors, sps_acceleration, strain_rate
@@ -663,40 +664,22 @@ class ISPHStep:
         P = self.P
         nf, nc = P.n_fluid, P.n_centre
         h = self.h
-        out = {"skip": skip, "extra_diag": np.zeros(nc), "t_ghost": np.zeros((nf, 3)),
-               "r_ghost": np.zeros((nf, 2))}
         spray = np.zeros(nc, np.bool_)
         if self.spray_neighbours > 0:
             spray[:nf] = count[:nf] < self.spray_neighbours
             surface |= spray  # in place: the step's surface flags
-        nrm = -gs / np.maximum(np.linalg.norm(gs, axis=1), 1e-300)[:, None]
         near = ops.near_flagged(x, surface, nf, nc, offsets, indices, 2.0 * h)
-        out["near"] = near
-        out["nrm"] = nrm
-        out["spray"] = spray
         if self.FREE_SURFACE == "dirichlet":
-            out["dirichlet"] = surface.copy()
-            return out
+            nrm = -gs / np.maximum(np.linalg.norm(gs, axis=1), 1e-300)[:, None]
+            return {"skip": skip, "extra_diag": np.zeros(nc), "t_ghost": np.zeros((nf, 3)),
+                    "r_ghost": np.zeros((nf, 2)), "near": near, "nrm": nrm, "spray": spray,
+                    "dirichlet": surface.copy()}
         tab = self.tab
-        d = np.interp(S, tab["S"], tab["d"])
-        dirichlet = ((S <= 0.5) | (d <= self.GHOST_DMIN * h) | spray) & ~skip[:nc]
-        z = np.clip((self.GHOST_S1 - S) / (self.GHOST_S1 - self.GHOST_S0), 0.0, 1.0)
-        taper = z * z * (3.0 - 2.0 * z)
-        cut = near & ~dirichlet & ~skip[:nc] & (taper > 0.0)
-        out["extra_diag"][cut] = taper[cut] * self.volume0[:nc][cut] * np.interp(d[cut], tab["d"], tab["a1"]) / d[cut]
-        cf = np.flatnonzero(cut[:nf])
-        df = d[cf]
-        nx, ny = nrm[cf, 0], nrm[cf, 1]
-        bn = np.interp(df, tab["d"], tab["b"]) * taper[cf]
-        bt = np.interp(df, tab["d"], tab["bt"]) * taper[cf]
-        tg = out["t_ghost"]
-        tg[cf, 0] = -(bn * nx * nx + bt * ny * ny)
-        tg[cf, 1] = -(bn - bt) * nx * ny
-        tg[cf, 2] = -(bn * ny * ny + bt * nx * nx)
-        out["r_ghost"][cf] = (bn / df)[:, None] * nrm[cf]
-        out["dirichlet"] = dirichlet
-        out["d"] = d
-        return out
+        nrm, d, dirichlet, extra_diag, t_ghost, r_ghost = ghost_terms(
+            S, gs, near, skip, spray, self.volume0, nf, tab["S"], tab["d"], tab["a1"], tab["b"], tab["bt"],
+            self.GHOST_DMIN * h, self.GHOST_S0, self.GHOST_S1)
+        return {"skip": skip, "extra_diag": extra_diag, "t_ghost": t_ghost, "r_ghost": r_ghost, "near": near,
+                "nrm": nrm, "spray": spray, "dirichlet": dirichlet, "d": d}
 
     def _assemble(self, x, dirichlet, sf, offsets, indices, coef, laplacian_of=None):
         """The PPE matrix at ``x``, one row per centre (a fixed layout, so the multigrid hierarchy can be
