@@ -1,22 +1,27 @@
-"""Wave generation and absorption (issue 4): initial solitary wave, piston paddle, absorbing zone.
+"""Wave generation and absorption (issue 4): initial solitary wave, piston paddle, absorbing zone,
+active absorbing wall.
 
 Only what the case names is built: :func:`runtime_waves` returns None for a case with
-no paddle and no absorbing zone (the initial solitary wave is a build-time matter,
-:mod:`ispher.geometry.build`), and the step then pays nothing.
+no paddle, no absorbing zone and no absorbing wall (the initial solitary wave is a build-time
+matter, :mod:`ispher.geometry.build`), and the step then pays nothing.
 
-Hooks the step calls (:class:`ispher.step.ISPHStep`), all in place on the particle arrays:
+The paddle and the absorbing wall are pistons: named walls whose wall and dummy particles
+(kind MOVING) move rigidly in x. Hooks the step calls (:class:`ispher.step.ISPHStep`), all in
+place on the particle arrays:
 
-* ``before_step(t, dt)`` (called by the run, which owns t): the paddle's wall and dummy
-  particles go to ``X(t + dt)`` with velocity ``V(t + dt)``, where the fluid is predicted
-  to be when the PPE is solved. Their velocity enters ``div u*`` and so the PPE as the
-  wall's normal velocity (a moving Neumann wall).
+* ``before_step(t, dt)`` (called by the run, which owns t): the paddle's particles go to
+  ``X(t + dt)`` with velocity ``V(t + dt)``, where the fluid is predicted to be when the
+  PPE is solved; the absorbing wall reads the elevation in front of it from the state at t
+  and goes to its ``X(t + dt)``, ``V(t + dt)`` (:mod:`ispher.waves.absorber`). A piston's
+  velocity enters ``div u*`` and so the PPE as the wall's normal velocity (a moving Neumann wall).
 * ``moving``: indices of the moving boundary particles (the neighbour list must be
   rebuilt when they have moved by half its skin).
 * ``dummy_pressure(p, x)``: the Neumann condition of an accelerating wall is
-  ``dP/dn = rho0 (g - a) . n`` (momentum at the wall, ``Du/dt = a``), so a paddle dummy
+  ``dP/dn = rho0 (g - a) . n`` (momentum at the wall, ``Du/dt = a``), so a piston's dummy
   gets ``P_d = P_w + rho0 (g - a) . (x_d - x_w)``; the step has added the gravity part,
   this adds ``-rho0 a . (x_d - x_w)``.
 * ``after_correction(x, u)``: the absorbing zones damp the corrected fluid velocity.
+* ``resume_state()`` / ``restore_resume_state(state)``: the absorbing wall's controller in a checkpoint.
 """
 from __future__ import annotations
 
