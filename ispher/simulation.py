@@ -302,8 +302,8 @@ class Simulation:
                 if waves is not None and waves.absorber is not None and waves.absorber.stopped_at is not None \
                         and not self._warned_stroke:
                     self._warned_stroke = True
-                    print(f"ispher: warning: the absorbing wall reached its stroke "
-                          f"(waves.absorber.stroke = {waves.absorber.stroke} m) at t = "
+                    print(f"ispher: warning: the absorbing wall reached its stroke, {waves.absorber.stroke:.4g} m "
+                          f"(waves.absorber.stroke, or the room behind it), at t = "
                           f"{waves.absorber.stopped_at:.5f} s and stands there: it reflects like a fixed wall "
                           "while it does", file=sys.stderr)
                 self.progress.update(t=self.t, dt=dt, step=self.n_steps, iters=report.ppe_iterations)

@@ -175,3 +175,21 @@ def test_an_absorbing_wall_on_the_left_retreats_to_minus_x():
     ab = sim.stepper.waves.absorber
     assert ab.direction == -1.0 and abs(-ab.X - S) < 0.25 * S, (ab.X, S)
     assert sim.stepper.wall_crossings == 0
+
+
+def test_the_wall_stops_short_of_the_wall_behind_it():
+    """With no stroke given the wall may travel the room behind it to the nearest other wall on its dry
+    side, less its dummy layers (0.6 m of tank behind it, 3 dummy layers and the wall layer at D_w =
+    0.015 m, half a spacing of gap: 0.54 m); a larger stroke is cut to that. The floor it stands on does
+    not count; a slope rising behind it does, from where it enters the wall's height."""
+    from ispher.waves import room_behind
+
+    for sets, stroke in (([], 0.45), (["waves.absorber.stroke=null"], 0.54), (["waves.absorber.stroke=2"], 0.54)):
+        case = load_case(CASES / "solitary_absorbing_wall.yaml", overrides=sets + ["time.end=0.01"])
+        assert math.isclose(Simulation(case, progress=False).stepper.waves.absorber.stroke, stroke, rel_tol=1e-12)
+    wall = ("absorber", [[2.8, 0.0], [2.8, 0.3]])
+    beach = ("beach", [[0.0, 0.0], [3.0, 0.0], [4.0, 0.5]])
+    assert math.isclose(room_behind([wall, beach], 0, 2.8, 1.0, 0.0, 0.3), 0.2)
+    assert room_behind([wall, beach], 0, 2.8, -1.0, 0.0, 0.3) == math.inf  # nothing on its -x side but the floor
+    left = ("tank", [[0.0, 0.3], [0.0, 0.0], [4.0, 0.0]])
+    assert math.isclose(room_behind([wall, left], 0, 2.8, -1.0, 0.0, 0.3), 2.8)

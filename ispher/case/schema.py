@@ -622,7 +622,8 @@ class Absorber(_Model):
         "incoming wave; 0: no filter.", unit="s", ge=0.0)
     stroke: PositiveReal | None = _field(
         None, "Largest displacement either way from the start; there the wall stops (and the "
-        "log says so); null: no limit.", unit="m")
+        "log says so). Never more than the room behind it (to the nearest other wall on its dry "
+        "side, less its dummy layers); null: that room.", unit="m")
 
 
 class Waves(_Model):

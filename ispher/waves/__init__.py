@@ -25,9 +25,11 @@ place on the particle arrays:
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-__all__ = ["runtime_waves", "WaveRuntime"]
+__all__ = ["runtime_waves", "WaveRuntime", "room_behind"]
 
 
 class _Piston:
@@ -138,6 +140,11 @@ def _absorber(spec, P, scene, names, g):
     lead = distance / np.sqrt(g * spec.depth)
     filter_time = spec.filter_time if spec.filter_time is not None else lead
     s, w1 = column_kernel(scene.h)
+    # the wall stops before its dummies reach the nearest other wall on its dry side
+    thickness = float(np.max(direction * (P.x[piston.index, 0] - face)))
+    room = room_behind(scene.polylines, w, face, direction, float(pts[:, 1].min()), float(pts[:, 1].max()))
+    limit = room - thickness - 0.5 * scene.wall_spacing
+    stroke = limit if spec.stroke is None else min(spec.stroke, limit)
 
     def read(X: float) -> float:
         gauge = GaugeProbe("absorber", face + X - direction * distance, 0.0, 0.0, s, w1, 2.0 * scene.h,
@@ -145,7 +152,35 @@ def _absorber(spec, P, scene, names, g):
         return gauge.sample(P)
 
     return piston, ActiveAbsorber(depth=spec.depth, g=g, law=spec.law, direction=direction,
-                                  filter_time=filter_time, stroke=spec.stroke, read=read)
+                                  filter_time=filter_time, stroke=None if math.isinf(stroke) else max(stroke, 0.0),
+                                  read=read)
+
+
+def room_behind(polylines, index, face, direction, y0, y1) -> float:
+    """Distance (m) from a vertical wall at x = ``face`` (polyline ``index``, from y0 to y1) to the nearest
+    point of another wall on its dry side (``direction`` +1: x > face) between those heights (a wall
+    touching y0 or y1 only, the floor it stands on, does not count); inf if there is none."""
+    best = math.inf
+    for i, (_, pts) in enumerate(polylines):
+        if i == index:
+            continue
+        pts = np.asarray(pts, float)
+        for a, b in zip(pts[:-1], pts[1:]):
+            lo, hi = min(a[1], b[1]), max(a[1], b[1])
+            if a[1] == b[1]:
+                if not y0 < a[1] < y1:
+                    continue
+                xs = (a[0], b[0])
+            else:
+                if hi <= y0 or lo >= y1:
+                    continue
+                ya, yb = max(lo, y0), min(hi, y1)
+                xs = tuple(a[0] + (b[0] - a[0]) * (y - a[1]) / (b[1] - a[1]) for y in (ya, yb))
+            ds = [direction * (x - face) for x in xs]
+            if max(ds) <= 0.0:
+                continue
+            best = min(best, max(min(ds), 0.0))
+    return best
 
 
 def runtime_waves(case, particles, scene) -> WaveRuntime | None:

@@ -26,7 +26,8 @@ move it 8 mm/s on d = 0.15 m). The reading leads the face by ``gauge_distance / 
 incoming wave; a first-order low-pass filter of time constant ``filter_time`` (by default
 that lead) takes the particle noise out and cancels the lead to first order. The wall's
 position is integrated with the trapezoidal rule, and its acceleration is the change of
-its velocity over the step (for the Neumann condition of its dummies). The bed under the
+its velocity over the step (for the Neumann condition of its dummies). It stops at its stroke, which
+:mod:`ispher.waves` caps at the room behind it (:func:`ispher.waves.room_behind`). The bed under the
 wall's stroke must be flat (the start's reading is the datum wherever the gauge goes).
 """
 from __future__ import annotations
