@@ -158,7 +158,7 @@ def wall_line(case, name) -> float:
 
 def paddle_line(case) -> float:
     """x (m) of the paddle wall's initial position."""
-    return next(w for w in case.geometry.walls if w.name == case.waves.paddle.wall).points[0][0]
+    return wall_line(case, case.waves.paddle.wall)
 
 
 def source_wave(case):
@@ -253,7 +253,7 @@ def reflection(args, out, baseline):
     # the echo's window: where what the absorber sends back of the incident wave passes G_ref, from
     # the echo of the zone's start line (at c, the fastest) to that of its end wall (at sqrt(g d), the
     # slowest), widened by the pulse's half-length 3/(kc); for an absorbing wall start and end are its face
-    win = (tc + 2.0 * (x0 - ref.x) / c - after, tc + 2.0 * (x_far - ref.x) / c0 + after)
+    win = (t_first, tc + 2.0 * (x_far - ref.x) / c0 + after)
     in_win = (t >= win[0]) & (t <= win[1])
     h_win = float(r[in_win].max()) if in_win.any() else float("nan")
     t_win = float(t[in_win][np.argmax(r[in_win])]) if in_win.any() else float("nan")

@@ -38,10 +38,9 @@ class _Piston:
     def __init__(self, P, wall_index: int, scene):
         walls = scene.walls
         nf, nw = P.n_fluid, P.n_wall
-        self.index = np.concatenate([nf + np.flatnonzero(walls.wall_name == wall_index),
-                                     nf + nw + np.flatnonzero(walls.dummy_wall_name == wall_index)])
-        self.x0 = P.x[self.index, 0].copy()
         self.dummy = nf + nw + np.flatnonzero(walls.dummy_wall_name == wall_index)
+        self.index = np.concatenate([nf + np.flatnonzero(walls.wall_name == wall_index), self.dummy])
+        self.x0 = P.x[self.index, 0].copy()
         self.dummy_wall = P.wall_of[self.dummy - nf]
         self.X = self.V = self.a = 0.0
 
@@ -112,17 +111,15 @@ class WaveRuntime:
             self.absorbing.damp(x[:nf], u[:nf], dt)
 
     def resume_state(self) -> dict:
-        """The absorbing wall's controller state (the paddle's law is a function of t)."""
-        if self.absorber is None:
-            return {}
-        return {**self.absorber.state(), "absorber_wall_a": np.float64(self.absorber_wall.a)}
+        """The absorbing wall's controller state (the paddle's law is a function of t; the wall's own
+        X, V, a are the controller's last output)."""
+        return {} if self.absorber is None else self.absorber.state()
 
     def restore_resume_state(self, state) -> None:
         if self.absorber is not None:
             self.absorber.restore(state)
-            w = self.absorber_wall
-            w.X, w.V = self.absorber.X, self.absorber.V
-            w.a = float(state.get("absorber_wall_a", self.absorber.a))
+            w, ab = self.absorber_wall, self.absorber
+            w.X, w.V, w.a = ab.X, ab.V, ab.a
 
 
 def _absorber(spec, P, scene, names, g):
