@@ -11,11 +11,11 @@ run (:mod:`ispher.simulation`) owns time, Δt, output, probes and guards.
 4. correct ``u = u* - (grad P / rho0) dt``; 5. move ``r = r + (u_old + u) dt / 2``
    (then, optionally, shift the particles).
 
-Where this engine departs from the thesis as written, and why (each is a class
-option of :class:`ISPHStep`; the defaults are what holds a tank at rest for
-alpha = 0, 0.05 and 1 and keeps a dam break ordered):
+Where this engine departs from the thesis as written, and why (each is a case key;
+the defaults are what holds a tank at rest for alpha = 0, 0.05 and 1 and keeps a dam
+break ordered; ``THESIS_AS_WRITTEN`` lists the overrides that give the thesis's scheme):
 
-* Pressure gradient (``GRADIENT``). The symmetric form (2.26) contains
+* Pressure gradient (``physics.pressure_gradient``). The symmetric form (2.26) contains
   ``2 P_a sum_b V_b grad W_ab``, zero on a perfect lattice; its stiffness under a
   background pressure is the lattice sum of the kernel Hessian, which for the cubic
   spline at h = 1.3 D0 is negative on 20 % of the Brillouin zone (most at
@@ -25,7 +25,7 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
   (no divergence, no density change to first order). The default is the
   kernel-gradient-corrected difference form (Bonet & Lok 1999), exact for linear
   fields on any arrangement and zero for a uniform pressure.
-* Free surface (``FREE_SURFACE``). With P = 0 on the surface particles themselves the
+* Free surface (``free_surface.model``). With P = 0 on the surface particles themselves the
   surface sits D0/2 too low, the Shao-Lo Laplacian of the truncated rows below it is
   inconsistent (the row under the surface gets 404-432 Pa instead of 294 and the next
   one less: odd-even rows, a kick upwards). The default "ghost" model fills the kernel
@@ -34,26 +34,26 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
   ``rho*/rho0`` through the flat-surface kernel integral, normal from ``grad S``), in
   the PPE (a diagonal term) and in the gradient (ghost moments): a hydrostatic field is
   then an exact solution near the surface. Negative pressures are kept (no clamping
-  of surface particles to P = 0 and re-solve, ``SURFACE_CLAMP_PASSES = 0``): in a
+  of surface particles to P = 0 and re-solve, ``free_surface.clamp_passes = 0``): in a
   plunging breaker's collapsing air pocket, whose particles are all flagged surface,
   the on/off Dirichlet switching fed a growth from 2 to 44 m/s within 0.08 s (dam
   break, D0 = 0.006 m, from a checkpoint at 0.65 s: blow-up at 0.78 s with 2 passes,
   v_max <= 4.6 m/s to 0.80 s without). Boundary particles above the surface ("dry",
   less than half of their fluid side filled and no fluid particle within 1.2 D0) are air.
-* Spray (``SPRAY_SUPPORT``): a fluid particle with fewer than half a full support's
+* Spray (``free_surface.spray_support``): a fluid particle with fewer than half a full support's
   neighbours within 2h (10 of 20 at h = 1.3 D0; a particle of a flat surface has 12, a
   90-degree corner 7) is flagged surface and held at P = 0, so a droplet flies
   ballistically. Without it, the PPE of a 9-particle droplet (ghosts built for a flat
   half-plane) gave it pressures of +-1.5 MPa and 40-78 m/s, and the DualSPHysics dam break
   stopped at 0.744 s (speed guard); with it that run passes its first wall impact.
-* Spray time step (``SPRAY_COURANT``): the Courant limit takes the bulk's fastest particle
+* Spray time step (``free_surface.spray_cfl``): the Courant limit takes the bulk's fastest particle
   at ``time.cfl`` and the spray's at 0.5 (a ballistic particle may move D0/2 per step). The
   Robertson bore's spray at 15 m/s held Δt at 5.7e-4 s against 1.5e-3 s now; the
   DualSPHysics dam break's run-up jet is bulk (it has the wall's particles as neighbours), so
   there it gains 1.3x fewer steps only.
-* Dummy pressure (``DUMMY_PRESSURE``): ``P_w + rho0 g . (x_d - x_w)``, the Neumann
+* Dummy pressure (``boundaries.dummy_pressure``): ``P_w + rho0 g . (x_d - x_w)``, the Neumann
   condition of a fixed wall under gravity, instead of ``P_w``.
-* Hydrostatic balance of the source (``WELL_BALANCED``). At rest ``u* = g dt`` and the
+* Hydrostatic balance of the source (``ppe.well_balanced``). At rest ``u* = g dt`` and the
   source is the divergence of the jump at the walls; with dummies kept out of the
   Laplacian the hydrostatic pressure does not solve that discrete PPE (step 1 gives
   89 % of it, the rest comes from a slow flow into the walls, 6e-3 m/s into a corner,
@@ -64,15 +64,15 @@ alpha = 0, 0.05 and 1 and keeps a dam break ordered):
 * Density source (``ppe.density_source: compression``): ``rho* < rho0`` is treated as
   expansion only where the support is complete (no free-surface particle within 2h);
   near the surface, where a deficit is mostly truncation, the divergence estimate of
-  the same quantity stands in (``DENSITY_EXPANSION``). ``full`` uses the thesis's form.
-* Shifting (``SHIFT``, ``SHIFT_VELOCITY``): not in the thesis. With the non-conservative
+  the same quantity stands in (``ppe.density_expansion``). ``full`` uses the thesis's form.
+* Shifting (``shifting.constant``, ``shifting.velocity``): not in the thesis. With the non-conservative
   (corrected) gradient nothing keeps particles apart: a velocity-scaled shift (Skillen
   et al. 2013; vanishes at rest) keeps a dam break ordered, and a weak constant-rate
   shift restores particle positions at rest (alpha = 0 has no other mechanism; lattice
   shear modes next to the surface grow at ~1 /s without it). The shifting kernel has
   its own h = 0.9 D0, for which the square lattice is a stable equilibrium (at 1.3 D0
   Fickian shifting amplifies the same modes as the symmetric gradient). While the water
-  is at rest (``SHIFT_REST``) the constant shift is eight times stronger: the tank at rest
+  is at rest (``shifting.at_rest``) the constant shift is eight times stronger: the tank at rest
   is otherwise a slowly unstable equilibrium (drift modes under the surface, 0.44 /s).
 """
 from __future__ import annotations
@@ -108,7 +108,7 @@ class StepReport:
     E_div: float
     v_max: float
     #: the speed the Courant limit uses: ``v_max`` without the spray, whose own limit is
-    #: ``ISPHStep.SPRAY_COURANT``
+    #: ``free_surface.spray_cfl``
     v_courant: float
     new_crossings: int
     wall_contacts: int = 0
@@ -177,98 +177,34 @@ def half_plane_tables(h, norm, eta2, rho0, n=1600):
 #: the arguments of the pressure gradient for "no porous interface" (see ``ISPHStep._gradient``)
 NO_JUMP = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2)))
 
+#: the ``--set`` overrides that give the scheme as the thesis writes it (docs/method.md)
+THESIS_AS_WRITTEN = ("physics.pressure_gradient=symmetric", "free_surface.model=dirichlet",
+                     "boundaries.dummy_pressure=wall", "ppe.density_expansion=never", "ppe.well_balanced=false",
+                     "shifting.constant=0", "shifting.at_rest=0", "shifting.velocity=0")
+
 
 class ISPHStep:
     """The numerics of one step, configured once from the case.
 
-    Class attributes select the discretisation; the defaults hold a tank at rest for
-    alpha = 0, 0.05 and 1 (PHYSICS.md acceptance) and keep a dam break ordered. The
-    thesis as written is ``GRADIENT = "symmetric"``, ``FREE_SURFACE = "dirichlet"``,
-    ``DUMMY_PRESSURE = "wall"``, ``DENSITY_EXPANSION = "never"``, ``WELL_BALANCED = False``,
-    ``SHIFT = 0``, ``SHIFT_REST = 0``, ``SHIFT_VELOCITY = 0`` (its square lattice at rest is unstable: see the
-    module docstring). Class attributes are read when a step is constructed.
+    The case selects the discretisation (``physics.pressure_gradient``, ``free_surface.model`` /
+    ``clamp_passes`` / ``spray_support`` / ``spray_cfl``, ``boundaries.dummy_pressure``,
+    ``ppe.density_expansion`` / ``well_balanced``, ``shifting.*``, ``porous.interface.gradient``); the
+    defaults hold a tank at rest for alpha = 0, 0.05 and 1 (PHYSICS.md acceptance) and keep a dam
+    break ordered. The thesis as written is :data:`THESIS_AS_WRITTEN` (its square lattice at rest is
+    unstable: see the module docstring). The class attributes left are internal constants, read when
+    a step is constructed.
     """
 
     #: Verlet skin of the neighbour list, in D0; one list serves r, r* and r_new.
     SKIN = 0.3
     #: re-sort fluid particles by cell every this many list rebuilds
     RESORT_EVERY = 20
-    #: "renormalised" (kernel-gradient-corrected difference form) or "symmetric" (thesis eq. 2.26)
-    GRADIENT = "renormalised"
-    #: "ghost" (P = 0 on the surface line, ghosts fill the missing support) or "dirichlet"
-    #: (P = 0 on the flagged surface particles, thesis 3.6.2); "ghost" needs the renormalised gradient
-    FREE_SURFACE = "ghost"
-    #: "hydrostatic" (``P_w + rho0 g . (x_d - x_w)``) or "wall" (``P_w``, thesis 3.6.1)
-    DUMMY_PRESSURE = "hydrostatic"
-    #: with ``density_source: compression``: "full_support" (a deficit counts as expansion where
-    #: the kernel support is complete, the divergence estimate stands in near the surface) or
-    #: "never" (only ``rho* > rho0`` enters)
-    DENSITY_EXPANSION = "full_support"
-    #: PPE re-solves that fix surface particles with a negative pressure at P = 0 (ghost model);
-    #: 0 = negative pressures are kept (the switching destabilises collapsing air pockets)
-    SURFACE_CLAMP_PASSES = 0
-    #: constant-rate shifting, ``D = SHIFT hs^2`` per step (0 = off; Lind et al. 2012 scale it per
-    #: step too): with alpha = 0 nothing else restores particle positions; it also steadies
-    #: alpha > 0 at rest. Its rate per unit time grows as 1/dt, and the margin is small: a
-    #: solitary wave (H/h = 0.275, D0 = h/10) breaks up at dt 0.71 of the automatic step (1.4
-    #: times the rate; 0.84 is fine), while the Hu & Kashiwagi dam break at D0 = 0.004 m blows up
-    #: at 0.89 s when the rate is held per unit time instead (docs/stability.md, "time step").
-    SHIFT = 0.01
-    #: constant-rate shifting at the free surface: "surface_tangential" (surface particles along
-    #: the surface, all others fully) or "off" (no shift within 2h of the surface)
-    SHIFT_NEAR = "surface_tangential"
-    #: with alpha = 0 only (no density term to keep particles apart): the constant-rate shift
-    #: coefficient of a particle closer than ``SHIFT_CLUMP_DISTANCE`` D0 to a fluid neighbour
-    #: (0 = off). Without it the Hu & Kashiwagi dam break at D0 = 0.004 m and alpha = 0 blew up at
-    #: 0.80 s in a clump at 0.48-0.65 D0 spacing whose pressure swung to -2.4 MPa; with it, it completes
-    #: 1 s. Not applied for alpha > 0: wave runs at alpha = 0.05 have up to 5 % of their particles that
-    #: close, and their crest height is sensitive to the shift (docs/stability.md, "Time step").
-    SHIFT_CLUMP = 0.1
-    SHIFT_CLUMP_DISTANCE = 0.7
-    #: extra constant-rate shift coefficient while the water is at rest, ``SHIFT_REST w`` with the gate
-    #: ``w = (1 - s^2/u_g^2)^2`` for ``s < u_g = SHIFT_REST_SPEED sqrt(g H)`` and 0 above (0 = off), H the
-    #: tallest fluid block. ``s`` is the largest fluid speed with a memory: ``s = max(v_max, s e^(-dt/tau))``,
-    #: ``tau = SHIFT_REST_MEMORY sqrt(H/g)``, so that a standing wave, whose velocities all vanish twice a
-    #: period, keeps the gate shut. Why: the tank at rest is a linearly unstable equilibrium (drift modes
-    #: in the rows under the surface grow at 0.44 /s with SHIFT alone, 0.02 /s with SHIFT + SHIFT_REST;
-    #: docs/stability.md), but a flow does not take a larger shift (1.4 times SHIFT breaks a solitary wave
-    #: up; a gate on each particle's own speed fed a sloshing wave at +0.067 /s against +0.022 /s).
-    #: At SHIFT_REST_SPEED = 0.002 the tank's own creep (0.02 /s) reached the gate at 33 s and ran away.
-    SHIFT_REST = 0.07
-    SHIFT_REST_SPEED = 0.005
-    SHIFT_REST_MEMORY = 25.0
-    #: velocity-scaled shifting ``D = A hs |u| dt`` (Skillen et al. 2013), A; 0 = off
-    SHIFT_VELOCITY = 2.0
-    #: what scales the velocity-scaled shift: "speed" (``D = A hs |u| dt``, Skillen et al. 2013) or
-    #: "strain" (``D = A hs^2 |S| dt``, |S| the strain rate: Galilean invariant; an experiment)
-    SHIFT_VELOCITY_SCALE = "speed"
-    #: velocity-scaled shifting near the surface: "surface_tangential", "near_tangential"
-    #: (every particle within 2h of the surface along it) or "off" (none within 2h of the surface)
-    SHIFT_VELOCITY_NEAR = "near_tangential"
-    #: smoothing length of the shifting kernel, in D0 (square lattice stable for it)
-    SHIFT_H = 0.9
-    #: replace the gravity part of the divergence source by its discrete hydrostatic balance
-    WELL_BALANCED = True
     #: ghost model: Dirichlet (P = 0) below this distance to the surface, in h
     GHOST_DMIN = 0.05
     #: ghost model: taper the ghosts off between these Shepard sums (the second row under a
     #: flat surface has 0.990; near 1 the distance d(S) is ill-posed)
     GHOST_S0 = 0.990
     GHOST_S1 = 0.9995
-    #: spray: a fluid particle with fewer neighbours within 2h than this fraction of a full
-    #: support's (the square lattice's: 20 at h = 1.3 D0; a flat surface's particle has 12) is
-    #: P = 0 and flagged surface, so a droplet flies ballistically (0 = off)
-    SPRAY_SUPPORT = 0.5
-    #: Courant number of the spray (ballistic, P = 0): its fastest particle may move this many D0
-    #: per step; the bulk keeps time.cfl (applied when larger than time.cfl; 0 = spray counts as bulk)
-    SPRAY_COURANT = 0.5
-    #: pressure gradient of a particle near a porous-fluid interface: "across" (the plain pressures of
-    #: every neighbour: the kink of P there is smeared over 2h) or "jump" (a neighbour across the
-    #: interface counts with its pressure carried over the kink that the bed's drag makes,
-    #: ``ispher.porous.media.PorousMedia.pressure_jump``: right in a Darcy column, a closer pressure pair
-    #: across the breakwater's face, worse pairs under a solitary wave over a bed; docs/porous.md,
-    #: "Pressure gradient at the interface")
-    INTERFACE_GRADIENT = "across"
 
     def __init__(self, case, particles, scene):
         self.case = case
@@ -300,31 +236,41 @@ class ISPHStep:
                                 preconditioner=case.ppe.preconditioner, reuse_steps=case.ppe.amg_reuse_steps,
                                 rebuild_ratio=case.ppe.amg_rebuild_ratio)
         self.timer = PhaseTimer()
-        for name, value, allowed in (("GRADIENT", self.GRADIENT, ("renormalised", "symmetric")),
-                                     ("FREE_SURFACE", self.FREE_SURFACE, ("ghost", "dirichlet")),
-                                     ("DUMMY_PRESSURE", self.DUMMY_PRESSURE, ("hydrostatic", "wall")),
-                                     ("DENSITY_EXPANSION", self.DENSITY_EXPANSION, ("full_support", "never")),
-                                     ("SHIFT_NEAR", self.SHIFT_NEAR, ("surface_tangential", "off")),
-                                     ("SHIFT_VELOCITY_NEAR", self.SHIFT_VELOCITY_NEAR,
-                                      ("near_tangential", "surface_tangential", "off")),
-                                     ("SHIFT_VELOCITY_SCALE", self.SHIFT_VELOCITY_SCALE, ("speed", "strain")),
-                                     ("INTERFACE_GRADIENT", self.INTERFACE_GRADIENT, ("across", "jump"))):
-            if value not in allowed:
-                raise ValueError(f"ISPHStep.{name} = {value!r}: expected one of {allowed}")
-        if self.FREE_SURFACE == "ghost" and self.GRADIENT != "renormalised":
-            raise ValueError("ISPHStep.FREE_SURFACE = 'ghost' needs GRADIENT = 'renormalised' "
-                             "(the ghost moments enter the corrected gradient)")
-        self.shift = float(self.SHIFT)
-        self.shift_clump = float(self.SHIFT_CLUMP) if self.alpha == 0.0 else 0.0
-        self.shift_rest = float(self.SHIFT_REST)
+        # the discretisation (case keys; the module docstring says why each default departs from the thesis)
+        self.gradient_form = case.physics.pressure_gradient
+        self.surface_model = case.free_surface.model  # "ghost" needs the renormalised gradient (a case check)
+        self.dummy_pressure = case.boundaries.dummy_pressure
+        self.density_expansion = case.ppe.density_expansion
+        self.well_balanced = case.ppe.well_balanced
+        self.clamp_passes = case.free_surface.clamp_passes if self.surface_model == "ghost" else 0
+        self.spray_cfl = case.free_surface.spray_cfl
+        self.interface_gradient = case.porous.interface.gradient if case.porous is not None else "across"
+        sh = self.shifting = case.shifting
+        # constant-rate shift D = constant hs^2 per step: its rate per unit time grows as 1/dt, and the
+        # margin is small: a solitary wave (H/h = 0.275, D0 = h/10) breaks up at dt 0.71 of the
+        # automatic step (1.4 times the rate; 0.84 is fine), while the Hu & Kashiwagi dam break at
+        # D0 = 0.004 m blows up at 0.89 s when the rate is held per unit time instead (docs/stability.md)
+        self.shift = float(sh.constant)
+        # the clump shift, alpha = 0 only: without it the Hu & Kashiwagi dam break at D0 = 0.004 m and
+        # alpha = 0 blew up at 0.80 s in a clump at 0.48-0.65 D0 spacing whose pressure swung to -2.4 MPa.
+        # Not for alpha > 0: wave runs at alpha = 0.05 have up to 5 % of their particles that close, and
+        # their crest height is sensitive to the shift (docs/stability.md, "Time step")
+        self.shift_clump = float(sh.clump) if self.alpha == 0.0 else 0.0
+        # the rest shift: the tank at rest is a linearly unstable equilibrium (drift modes in the rows
+        # under the surface grow at 0.44 /s with the constant shift alone, 0.02 /s with both), but a flow
+        # does not take a larger shift (1.4 times the constant one breaks a solitary wave up; a gate on
+        # each particle's own speed fed a sloshing wave at +0.067 /s against +0.022 /s). At
+        # rest_speed = 0.002 the tank's own creep (0.02 /s) reached the gate at 33 s and ran away
+        self.shift_rest = float(sh.at_rest)
         g_abs = case.fluid.gravity_scale
-        self.shift_rest_speed = float(self.SHIFT_REST_SPEED) * np.sqrt(g_abs * scene.fluid_height)
-        self.shift_rest_memory = float(self.SHIFT_REST_MEMORY) * np.sqrt(scene.fluid_height / g_abs)
-        #: the largest fluid speed with a memory (SHIFT_REST's gate), m/s
+        self.shift_rest_speed = float(sh.rest_speed) * np.sqrt(g_abs * scene.fluid_height)
+        self.shift_rest_memory = float(sh.rest_memory) * np.sqrt(scene.fluid_height / g_abs)
+        self.shift_velocity = float(sh.velocity)
+        #: the largest fluid speed with a memory (the rest shift's gate), m/s
         u0 = particles.u[:particles.n_fluid]
         self.rest_speed = float(np.sqrt(np.max(np.einsum("ij,ij->i", u0, u0), initial=0.0)))
-        self.spray_neighbours = self.SPRAY_SUPPORT * lattice_neighbours(2.0 * self.h / scene.spacing)
-        self.hs = self.SHIFT_H * scene.spacing
+        self.spray_neighbours = case.free_surface.spray_support * lattice_neighbours(2.0 * self.h / scene.spacing)
+        self.hs = sh.kernel_h * scene.spacing
         self.norm_s = kernel_norm(self.hs)
         self.tab = half_plane_tables(self.h, self.norm, self.eta2, self.rho0)
         self.crossed = np.zeros(particles.n, bool)  # indexed by particle id
@@ -408,7 +354,7 @@ class ISPHStep:
             # porosity n, drag rate D and PPE coefficient c = n / (1 + dt D) at r^t (thesis 6.4, 6.7)
             porosity, drag, coef = porous.state(x, u, nf, nc, dt)
             jump = None
-            if self.INTERFACE_GRADIENT == "jump":  # the kink of P at an interface, for the gradient
+            if self.interface_gradient == "jump":  # the kink of P at an interface, for the gradient
                 jump = porous.pressure_jump(x, u, drag, porosity, nf, 2.0 * h + 2.0 * self.skin, rho0)
             acc = porosity[:nf, None] * self.g
         else:
@@ -440,7 +386,7 @@ class ISPHStep:
         t0 = time.perf_counter()
         g_share = self.g if coef is None else coef[:nf, None] * self.g  # gravity's share of u* / dt
         fall = None
-        if self.WELL_BALANCED and self.alpha > 0.0:
+        if self.well_balanced and self.alpha > 0.0:
             # the density term's hydrostatic balance (below) needs rho at r^t + u dt, without and with
             # this step's free fall g dt^2: the same pass as rho*
             x_now = x.copy()
@@ -459,7 +405,7 @@ class ISPHStep:
         # share of u* (for the hydrostatic balance, below) as its second field; and the position
         # divergence of the surface test over all neighbours, with the volumes at r*
         u_g = u_star
-        if self.WELL_BALANCED:
+        if self.well_balanced:
             u_g = np.zeros((n, 2))
             u_g[:nf] = g_share
         support, grad_support, count, div_u, div_g, div_r = ops.wet_support_and_divergence(
@@ -475,11 +421,11 @@ class ISPHStep:
         self.last_system = None  # the last step's matrix goes before this one's is built (memory peak)
         dirichlet = sf["dirichlet"].copy()
         # the matrix does not depend on the source; its pass also gives the hydrostatic field's Laplacian
-        p_hyd = rho0 * (x_star[:nc] @ self.g) if self.WELL_BALANCED else None
+        p_hyd = rho0 * (x_star[:nc] @ self.g) if self.well_balanced else None
         active, system = self._assemble(x_star, dirichlet, sf, offsets, indices, coef, p_hyd)
         s_div = div_u / dt
         s_rho = (rho0 - rho_star) / (rho0 * dt * dt)
-        if self.WELL_BALANCED:
+        if self.well_balanced:
             # gravity's share of each source term replaced by the discrete hydrostatic balance
             bal_div, hyd, off = self._balance(system[4], div_g, sf)
             s_div -= bal_div
@@ -488,13 +434,13 @@ class ISPHStep:
                 fall[off] = 0.0
                 s_rho -= fall - hyd
         if self.compression_only:
-            if self.DENSITY_EXPANSION == "full_support":
+            if self.density_expansion == "full_support":
                 cut = (sf["near"] | skip[:nc]) & (s_rho > 0.0)
                 s_rho[cut] = s_div[cut]
             else:
                 np.minimum(s_rho, 0.0, out=s_rho)
         source = self.alpha * s_rho + (1.0 - self.alpha) * s_div
-        passes = self.SURFACE_CLAMP_PASSES if self.FREE_SURFACE == "ghost" else 0
+        passes = self.clamp_passes
         for attempt in range(passes + 1):
             if attempt > 0:
                 active, system = self._assemble(x_star, dirichlet, sf, offsets, indices, coef)
@@ -555,7 +501,7 @@ class ISPHStep:
             removed = removed.copy()
             removed[escaped] = True
         offsets, indices = self._list_for(x_new)
-        if self.shift > 0.0 or self.shift_rest > 0.0 or self.SHIFT_VELOCITY > 0.0:
+        if self.shift > 0.0 or self.shift_rest > 0.0 or self.shift_velocity > 0.0:
             t0 = time.perf_counter()
             x_new[:nf] += self._shift(x_new, u_new, dt, offsets, indices, sf, surface[:nf])
             offsets, indices = self._list_for(x_new)
@@ -598,10 +544,10 @@ class ISPHStep:
         v_max = float(np.sqrt(np.max(speed2))) if nf else 0.0
         v_courant = v_max
         spray = sf["spray"][:nf]
-        if self.SPRAY_COURANT > self.cfl and spray.any() and not spray.all():
-            # ballistic spray need not hold the bulk's Courant number: its own is SPRAY_COURANT
+        if self.spray_cfl > self.cfl and spray.any() and not spray.all():
+            # ballistic spray need not hold the bulk's Courant number: its own is free_surface.spray_cfl
             v_courant = max(float(np.sqrt(np.max(speed2[~spray]))),
-                            float(np.sqrt(np.max(speed2[spray]))) * self.cfl / self.SPRAY_COURANT)
+                            float(np.sqrt(np.max(speed2[spray]))) * self.cfl / self.spray_cfl)
         return StepReport(res.iterations, res.residual, res.converged, int(active.sum()),
                           int(surface[:nf].sum()), E_den, E_div, v_max, v_courant, new_cross, n_contact,
                           int(escaped.size))
@@ -635,7 +581,7 @@ class ISPHStep:
         P = self.P
         nf, nc, n = P.n_fluid, P.n_centre, P.n
         skip = np.zeros(n, np.bool_)
-        if self.FREE_SURFACE == "ghost":
+        if self.surface_model == "ghost":
             s_f, s_b = ops.fluid_boundary_sums(x, self.volume0, nf, nc, offsets, indices, self.h, self.norm,
                                                nf)  # walls only
             fluid = np.zeros(nc, np.bool_)
@@ -669,7 +615,7 @@ class ISPHStep:
             spray[:nf] = count[:nf] < self.spray_neighbours
             surface |= spray  # in place: the step's surface flags
         near = ops.near_flagged(x, surface, nf, nc, offsets, indices, 2.0 * h)
-        if self.FREE_SURFACE == "dirichlet":
+        if self.surface_model == "dirichlet":
             nrm = -gs / np.maximum(np.linalg.norm(gs, axis=1), 1e-300)[:, None]
             return {"skip": skip, "extra_diag": np.zeros(nc), "t_ghost": np.zeros((nf, 3)),
                     "r_ghost": np.zeros((nf, 2)), "near": near, "nrm": nrm, "spray": spray,
@@ -715,7 +661,7 @@ class ISPHStep:
         """
         nc = self.P.n_centre
         off = sf["dirichlet"] | sf["skip"][:nc]
-        if self.FREE_SURFACE == "ghost":
+        if self.surface_model == "ghost":
             # ghosts: hydrostatic pressure at depth d under the surface, P_h = rho0 (-g . n) d
             lap = lap + sf["extra_diag"] * self.rho0 * np.maximum(-(sf["nrm"] @ self.g), 0.0) * sf["d"]
         else:
@@ -731,7 +677,7 @@ class ISPHStep:
         ``(medium, rel, K)`` of :meth:`~ispher.porous.media.PorousMedia.pressure_jump`, the kink of P
         at a porous interface, or None)."""
         nf, h, norm, rho0 = self.P.n_fluid, self.h, self.norm, self.rho0
-        if self.GRADIENT == "renormalised":
+        if self.gradient_form == "renormalised":
             return ops.renormalised_pressure_gradient(x, p, self.volume0, sf["skip"], rho0, nf, offsets, indices,
                                                       h, norm, sf["t_ghost"], sf["r_ghost"],
                                                       *(NO_JUMP if jump is None else jump))
@@ -743,7 +689,7 @@ class ISPHStep:
         nc = P.n_centre
         wo = P.wall_of[nc - P.n_fluid:]
         p[nc:] = p[wo]
-        if self.DUMMY_PRESSURE == "hydrostatic":
+        if self.dummy_pressure == "hydrostatic":
             # Neumann condition of a fixed wall under gravity: dP/dn = rho0 g . n
             p[nc:] += self.rho0 * ((x[nc:] - x[wo]) @ self.g)
         if self.waves is not None:
@@ -757,8 +703,8 @@ class ISPHStep:
         dr = np.zeros((nf, 2))
         # surface particles shift along the surface only (their truncated support gives a spurious
         # outward grad C); the shifting kernel's support (1.8 D0) is complete from the second row on
-        tang = surface if self.SHIFT_NEAR == "surface_tangential" else near
-        vtang = surface if self.SHIFT_VELOCITY_NEAR == "surface_tangential" else near
+        tang = surface if self.shifting.near_surface == "surface_tangential" else near
+        vtang = surface if self.shifting.velocity_near_surface == "surface_tangential" else near
         parts = []  # (coefficient, tangential mask) of each shift; one concentration gradient serves both
         speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))  # the rest gate's and the velocity-scaled shift's
         if self.shift > 0.0 or self.shift_rest > 0.0:
@@ -766,19 +712,19 @@ class ISPHStep:
             if self.shift_rest > 0.0:
                 c += self.shift_rest * self._rest_gate(speed, dt)
             if self.shift_clump > 0.0:
-                # particles closer than SHIFT_CLUMP_DISTANCE D0 to a fluid neighbour: a clump that
+                # particles closer than shifting.clump_distance D0 to a fluid neighbour: a clump that
                 # nothing else separates at alpha = 0 (no density term)
-                close = ops.nearest_fluid_distance(x, nf, offsets, indices) < self.SHIFT_CLUMP_DISTANCE * self.scene.spacing
+                close = ops.nearest_fluid_distance(x, nf, offsets, indices) < self.shifting.clump_distance * self.scene.spacing
                 c[close] = np.maximum(c[close], self.shift_clump)
-            if self.SHIFT_NEAR == "off":
+            if self.shifting.near_surface == "off":
                 c[near] = 0.0
             parts.append((c, tang))
-        if self.SHIFT_VELOCITY > 0.0:
-            if self.SHIFT_VELOCITY_SCALE == "strain":
-                c = self.SHIFT_VELOCITY * self._strain_rate(x, u, offsets, indices) * dt
+        if self.shift_velocity > 0.0:
+            if self.shifting.velocity_scale == "strain":
+                c = self.shift_velocity * self._strain_rate(x, u, offsets, indices) * dt
             else:
-                c = self.SHIFT_VELOCITY * speed * dt / self.hs
-            if self.SHIFT_VELOCITY_NEAR == "off":
+                c = self.shift_velocity * speed * dt / self.hs
+            if self.shifting.velocity_near_surface == "off":
                 c[near] = 0.0
             parts.append((np.ascontiguousarray(c, dtype=np.float64), vtang))
         if parts:
@@ -792,7 +738,7 @@ class ISPHStep:
         return dr
 
     def _rest_gate(self, speed, dt):
-        """SHIFT_REST's gate, 1 at rest and 0 in a flow: ``(1 - s^2/u_g^2)^2`` of the remembered
+        """The rest shift's gate, 1 at rest and 0 in a flow: ``(1 - s^2/u_g^2)^2`` of the remembered
         largest speed ``s``, updated here with this step's fluid ``speed`` (|u| of each particle; smooth
         in u about rest)."""
         v_max = float(np.max(speed, initial=0.0))

@@ -355,6 +355,27 @@ def test_dt_initial_above_dt_max(tmp_path):
     one_line(err, "time.dt_initial = 0.01: must be <= time.dt_max")
 
 
+
+def test_the_discretisation_keys_default_to_ispher_and_reach_the_thesis(tmp_path):
+    """Every departure from the thesis is a case key with ispher's default; the overrides that give
+    the thesis's scheme (ispher.step.THESIS_AS_WRITTEN) validate; the ghost surface without the
+    renormalised gradient is refused, the fix named; a wrong choice lists the options."""
+    from ispher.step import THESIS_AS_WRITTEN
+
+    c = load_case(write(tmp_path, MINIMAL))
+    assert (c.physics.pressure_gradient, c.free_surface.model, c.boundaries.dummy_pressure) == \
+        ("renormalised", "ghost", "hydrostatic")
+    assert (c.ppe.density_expansion, c.ppe.well_balanced, c.free_surface.clamp_passes) == ("full_support", True, 0)
+    assert (c.shifting.constant, c.shifting.at_rest, c.shifting.velocity, c.shifting.kernel_h) == (0.01, 0.07, 2.0, 0.9)
+    thesis = load_case(write(tmp_path, MINIMAL), THESIS_AS_WRITTEN)
+    assert (thesis.physics.pressure_gradient, thesis.free_surface.model, thesis.shifting.velocity) == \
+        ("symmetric", "dirichlet", 0.0)
+    err = problems_of(write(tmp_path, MINIMAL), ["physics.pressure_gradient=symmetric"])
+    one_line(err, "free_surface.model", "'renormalised'", "'symmetric'", "dirichlet")
+    err = problems_of(write(tmp_path, MINIMAL), ["shifting.velocity_scale=sped", "shifting.velocty=1"])
+    one_line(err, "shifting.velocity_scale", "'speed'", "'strain'")
+    one_line(err, "shifting.velocty", "velocity")
+
 # ------------------------------------------------------------------ all at once
 def test_many_problems_in_one_error(tmp_path):
     text = textwrap.dedent("""\

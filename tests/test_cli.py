@@ -64,24 +64,25 @@ def test_run_writes_the_output_contract(tmp_path):
     assert (out / "particles.pvd").exists()
 
 
-def test_run_variant_changes_the_step_and_rejects_unknown_options(tmp_path):
-    """tools/run_variant.py sets ISPHStep options for one `ispher run` (developers' A/B runs): the
-    thesis's Dirichlet surface gives another bottom pressure than the default ghost surface, and a
-    name that is not an option stops before anything runs."""
-    from conftest import ROOT
-
+def test_the_discretisation_is_a_case_key_recorded_and_checked(tmp_path):
+    """The scheme's departures from the thesis are case keys (``--set`` reaches them, the resolved
+    case.yaml records them): the thesis's Dirichlet surface with its symmetric gradient gives another
+    bottom pressure than the default ghost surface; the ghost surface with the symmetric gradient is
+    refused before anything runs, naming the key, the value and what would do."""
     f = tmp_path / "tank.yaml"
     f.write_text(yaml.safe_dump(tank_case(d0=0.04, end=0.02)))
-    tool = str(ROOT / "tools" / "run_variant.py")
     runs = {}
-    for label, attrs in (("default", []), ("dirichlet", ["FREE_SURFACE=dirichlet", "GRADIENT=symmetric"])):
+    for label, sets in (("default", []),
+                        ("thesis", ["free_surface.model=dirichlet", "physics.pressure_gradient=symmetric"])):
         out = tmp_path / label
-        r = subprocess.run([sys.executable, tool, *attrs, "--", "run", str(f), "--out", str(out), "--quiet"],
-                           capture_output=True, text=True, timeout=600)
+        r = ispher("run", str(f), "--out", str(out), "--quiet", *[x for s in sets for x in ("--set", s)])
         assert r.returncode == 0, r.stderr
         runs[label] = np.loadtxt(out / "probes.csv", delimiter=",", skiprows=1)[-1, 1]
-    assert abs(runs["default"] - runs["dirichlet"]) > 1.0, runs  # Pa
-    r = subprocess.run([sys.executable, tool, "NOT_AN_OPTION=1", "--", "run", str(f), "--out", str(tmp_path / "x")],
-                       capture_output=True, text=True, timeout=600)
-    assert r.returncode != 0 and "NOT_AN_OPTION" in r.stderr and "SHIFT" in r.stderr
+        resolved = yaml.safe_load((out / "case.yaml").read_text())
+        assert resolved["free_surface"]["model"] == ("dirichlet" if sets else "ghost")
+        assert resolved["shifting"]["velocity"] == 2.0
+    assert abs(runs["default"] - runs["thesis"]) > 1.0, runs  # Pa
+    r = ispher("run", str(f), "--out", str(tmp_path / "x"), "--set", "physics.pressure_gradient=symmetric")
+    assert r.returncode == 2
+    assert "free_surface.model" in r.stderr and "'renormalised'" in r.stderr and "dirichlet" in r.stderr
     assert not (tmp_path / "x").exists()

@@ -1,5 +1,5 @@
 """alpha = 0 has no density term: a clump (two particles 0.5 D0 apart) is separated only by the
-shift, and ISPHStep.SHIFT_CLUMP shifts such particles harder (alpha = 0 only). Without it the
+shift, and ``shifting.clump`` shifts such particles harder (alpha = 0 only). Without it the
 Hu & Kashiwagi dam break at D0 = 0.004 m and alpha = 0 blew up at 0.80 s in a clump at 0.48-0.65 D0
 spacing (docs/validation.md); with it that run completes 1 s."""
 import numpy as np
@@ -10,25 +10,20 @@ D0 = 0.04
 
 def _closest_after(make_tank, alpha, clump, steps=20):
     from ispher.simulation import Simulation
-    from ispher.step import ISPHStep
 
-    old = ISPHStep.SHIFT_CLUMP, ISPHStep.SHIFT_REST
-    # the tank is at rest: without SHIFT_REST = 0 the rest shift (0.08 in all) would separate the pair too
-    ISPHStep.SHIFT_CLUMP, ISPHStep.SHIFT_REST = clump, 0.0
-    try:
-        sim = Simulation(make_tank(d0=D0, alpha=alpha, end=1.0), out_dir=None, progress=False)
-        P, nf = sim.particles, sim.particles.n_fluid
-        x = P.x[:nf]
-        # an interior particle moved to 0.5 D0 from its right-hand neighbour
-        centre = np.argmin(np.hypot(x[:, 0] - 0.2 + D0 / 2, x[:, 1] - 0.2 + D0 / 2))
-        P.x[centre, 0] += 0.5 * D0
-        for _ in range(steps):
-            sim.stepper.advance(sim.dt)
-        d = np.hypot(*(P.x[:nf, None, :] - P.x[None, centre, :]).T)
-        d = d.ravel()
-        return np.sort(d)[1] / D0  # nearest neighbour of the moved particle
-    finally:
-        ISPHStep.SHIFT_CLUMP, ISPHStep.SHIFT_REST = old
+    # the tank is at rest: without shifting.at_rest = 0 the rest shift (0.08 in all) would separate the pair too
+    case = make_tank(d0=D0, alpha=alpha, end=1.0, shifting={"clump": clump, "at_rest": 0.0})
+    sim = Simulation(case, out_dir=None, progress=False)
+    P, nf = sim.particles, sim.particles.n_fluid
+    x = P.x[:nf]
+    # an interior particle moved to 0.5 D0 from its right-hand neighbour
+    centre = np.argmin(np.hypot(x[:, 0] - 0.2 + D0 / 2, x[:, 1] - 0.2 + D0 / 2))
+    P.x[centre, 0] += 0.5 * D0
+    for _ in range(steps):
+        sim.stepper.advance(sim.dt)
+    d = np.hypot(*(P.x[:nf, None, :] - P.x[None, centre, :]).T)
+    d = d.ravel()
+    return np.sort(d)[1] / D0  # nearest neighbour of the moved particle
 
 
 def test_the_clump_shift_separates_a_close_pair_at_alpha_zero(make_tank):
@@ -43,7 +38,7 @@ def test_the_clump_shift_is_off_for_alpha_above_zero(make_tank):
 
 
 def test_strain_rate_of_the_strain_scaled_shift_is_exact_for_a_linear_flow(make_tank):
-    """ISPHStep.SHIFT_VELOCITY_SCALE = "strain" scales the shift by |S| = sqrt(2 S_ij S_ij): for
+    """``shifting.velocity_scale: strain`` scales the shift by |S| = sqrt(2 S_ij S_ij): for
     u = (gamma y, 0) that is gamma, for a solid rotation 0 and for a uniform stream 0 (Galilean
     invariant, where the |u|-scaled shift is not), at every particle with a full support."""
     from ispher.engine.neighbours import build_neighbour_list

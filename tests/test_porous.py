@@ -256,12 +256,13 @@ def test_interface_gradient_is_exact_for_the_pressure_kink_of_the_bed_drag():
     assert np.abs(plain[near] - exact[near]).max() > 0.3 * np.abs(g_bed - g_clear).max()
 
 
-def column_interface_pressure(d0=0.01, end=0.5, averaging="linear"):
+def column_interface_pressure(d0=0.01, end=0.5, averaging="linear", gradient="across"):
     """Relative error of the pressure 1 mm above and 1 mm below the top of the Darcy column's
     block against rho g (water above it), sampled every step after 0.1 s."""
     from ispher.simulation import Simulation
 
     data = darcy_column(d0=d0, end=end, averaging=averaging)
+    data["porous"]["interface"]["gradient"] = gradient
     data["probes"] = [{"name": "above", "type": "fluid_pressure", "position": [0.05, 1.901]},
                       {"name": "below", "type": "fluid_pressure", "position": [0.05, 1.899]}]
     rows = []
@@ -278,19 +279,16 @@ def column_interface_pressure(d0=0.01, end=0.5, averaging="linear"):
     return r[:, 0] / r[:, 2] - 1.0, r[:, 1] / r[:, 2] - 1.0
 
 
-def test_darcy_column_pressure_is_continuous_across_the_interface(monkeypatch):
+def test_darcy_column_pressure_is_continuous_across_the_interface():
     """In the steady flow from clear water into the block, P is continuous and its gradient
     kinks (-rho g above, +0.3 rho g in the block). With the kink carried across
-    (INTERFACE_GRADIENT = "jump") both sides of the interface read the hydrostatic pressure of
+    (``porous.interface.gradient: jump``) both sides of the interface read the hydrostatic pressure of
     the water above: measured mean error -1.7 % above and +0.2 % below (rms 1.4 %). The
     default smears the kink and reads +8.5 % below (docs/porous.md, "Pressure gradient at the
     interface", says why it is still the default)."""
-    from ispher.step import ISPHStep
-
     _, below = column_interface_pressure()
     assert below.mean() > 0.06, below.mean()
-    monkeypatch.setattr(ISPHStep, "INTERFACE_GRADIENT", "jump")
-    above, below = column_interface_pressure()
+    above, below = column_interface_pressure(gradient="jump")
     assert abs(above.mean()) < 0.03 and abs(below.mean()) < 0.03, (above.mean(), below.mean())
     assert np.sqrt(np.mean(below ** 2)) < 0.03
 
@@ -362,7 +360,7 @@ def test_time_step_scale_is_the_clear_water_depth_over_a_porous_bed():
     assert math.isclose(clear_water_height(pts[pts[:, 1] < 0.3], [bed], d0), 0.0)
 
 
-def test_sloshing_over_a_darcy_bed_damps_as_linear_theory(monkeypatch):
+def test_sloshing_over_a_darcy_bed_damps_as_linear_theory():
     """A standing wave over a porous bed loses amplitude at the rate of the linear dispersion
     relation of ispher.porous.wave_damping (eq. 1': potential flow over the bed momentum of thesis
     eq. 6.4; to first order K_h k tanh(k hp) / (2 cosh^2 kh), Reid & Kajiura 1957). The step's
@@ -371,7 +369,7 @@ def test_sloshing_over_a_darcy_bed_damps_as_linear_theory(monkeypatch):
     0.89 / 0.96 / 1.01 at 8 particles over the depth, 0.86-0.97 at 10 and 15 (tools/porous_sloshing.py
     --linear); without the drag the difference would be 0.
 
-    Without ``ISPHStep.SHIFT_REST``: linearised about rest, the rest shift is fully on (it is gated off
+    Without the rest shift (``shifting.at_rest: 0``): linearised about rest, the rest shift is fully on (it is gated off
     above 0.5 % of sqrt(g H), which a wave of these amplitudes exceeds); with it the bed's extra
     damping is 0.40 of the theory's."""
     import math
@@ -384,10 +382,7 @@ def test_sloshing_over_a_darcy_bed_damps_as_linear_theory(monkeypatch):
     sys.path.insert(0, str(ROOT / "tools"))
     from porous_sloshing import case_dict, modal_rates
 
-    from ispher.step import ISPHStep
-
-    monkeypatch.setattr(ISPHStep, "SHIFT_REST", 0.0)
-    common = dict(spacing=0.025, length=1.0, depth=0.2, bed=0.2, end=1.0, cf_off=True)
+    common = dict(spacing=0.025, length=1.0, depth=0.2, bed=0.2, end=1.0, cf_off=True, sets=("shifting.at_rest=0",))
     bed, _ = modal_rates(case_dict(porous=True, **common), modes=3, depth=0.2)
     solid, _ = modal_rates(case_dict(porous=False, **common), modes=3, depth=0.2)
     for (n, _, f_bed, r_bed), (_, _, f_solid, r_solid) in zip(bed, solid):

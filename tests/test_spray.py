@@ -1,4 +1,4 @@
-"""Spray: a droplet too small for a kernel support flies ballistically (ISPHStep.SPRAY_SUPPORT).
+"""Spray: a droplet too small for a kernel support flies ballistically (``free_surface.spray_support``).
 
 A 3 x 3 block of particles released at rest 0.3 m above the floor: its centre particle has 8
 neighbours within 2h, its edges 5 and its corners 3 (a full support has 20), so every particle
@@ -16,19 +16,13 @@ G = 9.81
 def _drop(tmp_path, spray_support):
     from ispher.case import case_from_dict
     from ispher.simulation import Simulation
-    from ispher.step import ISPHStep
 
     d0 = 0.02
     data = tank_case(d0=d0, end=0.06, geometry={"fluid_blocks": [{"origin": [0.17, 0.3], "size": [3 * d0, 3 * d0]}]})
-    case = case_from_dict(data, source="<droplet>")
-    old = ISPHStep.SPRAY_SUPPORT
-    ISPHStep.SPRAY_SUPPORT = spray_support
-    try:
-        sim = Simulation(case, out_dir=tmp_path, progress=False)
-        x0 = sim.particles.x[: sim.particles.n_fluid].copy()
-        assert sim.run().status == "ok"
-    finally:
-        ISPHStep.SPRAY_SUPPORT = old
+    case = case_from_dict(data, source="<droplet>", overrides=[f"free_surface.spray_support={spray_support}"])
+    sim = Simulation(case, out_dir=tmp_path, progress=False)
+    x0 = sim.particles.x[: sim.particles.n_fluid].copy()
+    assert sim.run().status == "ok"
     return sim, x0
 
 

@@ -79,7 +79,7 @@ def test_coarse_tank_held_at_rest(make_tank):
 
 
 def test_the_rest_shift_is_shut_by_a_flow_and_stays_shut(make_tank):
-    """ISPHStep.SHIFT_REST acts only while the water is at rest: its gate is 1 at rest, 0 as soon as any
+    """The rest shift (``shifting.at_rest``) acts only while the water is at rest: its gate is 1 at rest, 0 as soon as any
     fluid particle moves faster than u_g, and it stays shut while the remembered speed decays over tau (a
     standing wave's velocities vanish twice a period; a gate without memory fed the sloshing tank)."""
     from ispher.simulation import Simulation

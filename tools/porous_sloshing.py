@@ -2,7 +2,7 @@
 
     python tools/porous_sloshing.py --linear [--spacing 0.02] [--modes 4] [--cf-off]
     python tools/porous_sloshing.py [--spacing 0.02] [--end 8] [--amplitude 0.01] [--cf-off]
-                                    [--only bed|control] [--peaks] [--attr NAME=VALUE ...]
+                                    [--only bed|control] [--peaks] [--set KEY=VALUE ...]
 
 A closed tank of length L (default 1 m) holds clear water of depth h over a porous bed of depth
 hp (0.2 m each; n = 0.39, d50 = 0.55 cm as the thesis's porous bed) on an impermeable floor. Its
@@ -21,8 +21,8 @@ About 15 s at D0 = 0.04 m, 1 min at 0.025 m, 15 min at 0.0133 m on one thread.
 Otherwise: mode 1 is started as the linear mode's velocity field in the clear water (the bed
 at rest) with amplitude ``--amplitude`` and left to ring to ``--end``. The amplitude is the
 projection of the clear-water velocity on the mode's, read at its extremes and fitted as a
-log-linear decay after the first period. ``--attr`` sets an ``ISPHStep`` class attribute for
-both tanks (as tools/step_stability.py). About 50-80 s per tank at D0 = 0.02 m, one thread.
+log-linear decay after the first period. ``--set KEY=VALUE`` overrides a case key of both tanks
+(e.g. ``shifting.velocity=1``). About 50-80 s per tank at D0 = 0.02 m, one thread.
 """
 from __future__ import annotations
 
@@ -41,8 +41,9 @@ from ispher.porous.wave_damping import darcy_damping_rate, darcy_wave_mode  # no
 G = 9.81
 
 
-def case_dict(*, spacing, length, depth, bed, end, cf_off, porous=True):
-    """The tank: clear water of ``depth`` over a bed of ``bed`` (porous=False: on a solid floor)."""
+def case_dict(*, spacing, length, depth, bed, end, cf_off, sets=(), porous=True):
+    """The tank: clear water of ``depth`` over a bed of ``bed`` (porous=False: on a solid floor), with the
+    ``--set`` overrides ``sets``."""
     floor = bed if porous else 0.0
     data = {
         "name": "porous_sloshing" if porous else "sloshing_control",
@@ -60,7 +61,8 @@ def case_dict(*, spacing, length, depth, bed, end, cf_off, porous=True):
             from ispher.porous.properties import mcdougal_permeability
             zone = {**zone, "permeability": mcdougal_permeability(0.0055, 0.39), "cf": 1e-9}
         data["porous"] = {"zones": [zone]}
-    return data
+    from ispher.case import apply_overrides
+    return apply_overrides(data, list(sets), source="--set") if sets else data
 
 
 def ring(data, *, amplitude, depth, floor):
@@ -202,15 +204,12 @@ def main(argv=None):
                     help="no run: the linearised step's modal damping (bed minus control) against theory")
     ap.add_argument("--modes", type=int, default=4, help="--linear: modes 1..N")
     ap.add_argument("--only", choices=("bed", "control"), help="run one of the two tanks")
-    ap.add_argument("--attr", action="append", default=[], metavar="NAME=VALUE",
-                    help="an ISPHStep class attribute (as tools/step_stability.py)")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="a case override for both tanks (e.g. shifting.velocity=1)")
     args = ap.parse_args(argv)
-    from step_stability import set_step_attribute
-    for a in args.attr:
-        print("ISPHStep." + set_step_attribute(a))
 
     common = dict(spacing=args.spacing, length=args.length, depth=args.depth, bed=args.bed, end=args.end,
-                  cf_off=args.cf_off)
+                  cf_off=args.cf_off, sets=tuple(args.sets))
     if args.linear:
         linear_check(args, common)
         return

@@ -1,7 +1,7 @@
 """Effect of the multigrid-hierarchy reuse policy on time and on probe A, in one process.
 
     python tools/reuse_policy.py [--spacing 0.01] [--end 0.45] [--policy 1:1e-8 --policy 10:1e-8 ...]
-    python tools/reuse_policy.py --ensemble 12 [--policy 1:1e-8 --policy 10:1e-8] [--attr NAME=VALUE ...]
+    python tools/reuse_policy.py --ensemble 12 [--policy 1:1e-8 --policy 10:1e-8] [--set KEY=VALUE ...]
 
 Each ``--policy K:TOL`` runs the Hu & Kashiwagi dam break with ``ppe.amg_reuse_steps=K``
 and ``ppe.tol=TOL`` one after the other (numba warmed first), and prints ms/step, the
@@ -16,9 +16,8 @@ each policy N times, member ``m`` with its fluid particles displaced at start by
 members' mean and standard deviation of the peaks, their times and the impulse, and the
 difference of each policy's mean from the first policy's, with its standard error
 ``sqrt(s1^2/N + s2^2/N)``: a systematic effect of the policy shows as a difference of several
-standard errors; one within about two is not resolved by N members. ``--attr NAME=VALUE`` sets a class
-attribute of ``ispher.step.ISPHStep`` for every run (as ``tools/run_variant.py`` does, e.g.
-``SHIFT_VELOCITY=0``), so that a discretisation option can be measured the same way.
+standard errors; one within about two is not resolved by N members. ``--set KEY=VALUE`` overrides a case key in
+every run (e.g. ``shifting.velocity=0``), so that a discretisation option can be measured the same way.
 """
 import argparse
 import sys
@@ -30,7 +29,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
 from _refdata import peak, running_mean  # noqa: E402  (tools/ is on the path)
-from step_stability import set_step_attribute  # noqa: E402
 
 #: the ensemble members' start offset, in D0 (particles.jitter)
 JITTER = 1e-6
@@ -42,17 +40,16 @@ def main():
     ap.add_argument("--end", default="0.45")
     ap.add_argument("--policy", action="append", default=None, help="K:TOL (repeatable)")
     ap.add_argument("--ensemble", type=int, default=0, help="N members per policy (start jittered by 1e-6 D0)")
-    ap.add_argument("--attr", action="append", default=[], help="NAME=VALUE: an ISPHStep class attribute")
+    ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
+                    help="a case override for every run (e.g. shifting.velocity=0)")
     args = ap.parse_args()
-    for assignment in args.attr:
-        print("ISPHStep." + set_step_attribute(assignment), flush=True)
     policies = args.policy or (["1:1e-8", "10:1e-8"] if args.ensemble else
                                ["1:1e-8", "10:1e-8", "1:1e-10", "10:1e-10"])
     from ispher.case import load_case
     from ispher.simulation import Simulation
 
     case_path = ROOT / "cases" / "dam_break_hu_kashiwagi.yaml"
-    base = ["output.format=none", f"time.end={args.end}", f"particles.spacing={args.spacing}"]
+    base = ["output.format=none", f"time.end={args.end}", f"particles.spacing={args.spacing}"] + args.sets
     Simulation(load_case(case_path, overrides=base + ["time.end=0.002"]), progress=False).run()
     stats, records = {}, {}
     for pol in policies:

@@ -25,7 +25,7 @@ from pydantic import BaseModel, TypeAdapter, ValidationError
 
 from .errors import CaseError
 from .schema import (
-    SKIP_SEMANTICS, Case, Geometry, Loc, Particles, Probe, Time, Waves, _list_item, _model_in,
+    SKIP_SEMANTICS, Case, FreeSurface, Geometry, Loc, Particles, Physics, Probe, Time, Waves, _list_item, _model_in,
     _strip_annotated, _union_args, _walk, check_semantics, format_loc,
 )
 
@@ -391,9 +391,10 @@ def _semantic_inputs(data: dict) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key, adapter in (("geometry", TypeAdapter(Geometry)), ("particles", TypeAdapter(Particles)),
                          ("probes", TypeAdapter(tuple[Probe, ...])), ("time", TypeAdapter(Time)),
-                         ("waves", TypeAdapter(Waves))):
+                         ("waves", TypeAdapter(Waves)), ("physics", TypeAdapter(Physics)),
+                         ("free_surface", TypeAdapter(FreeSurface))):
         try:
-            value = data.get(key, () if key == "probes" else None)
+            value = data.get(key, {"probes": (), "physics": {}, "free_surface": {}}.get(key))
             out[key] = None if value is None else adapter.validate_python(value, context=ctx)
         except ValidationError:
             out[key] = None
@@ -464,7 +465,8 @@ def _build(data: Any, *, source: str, overrides: Sequence[str],
         sem = check_semantics(**_semantic_inputs(data))
     else:
         sem = check_semantics(geometry=case.geometry, particles=case.particles,
-                              probes=case.probes, time=case.time, waves=case.waves) + _reference_problems(case)
+                              probes=case.probes, time=case.time, waves=case.waves, physics=case.physics,
+                              free_surface=case.free_surface) + _reference_problems(case)
     for loc, msg in sem:
         rep.add(loc, msg)
     if rep.problems or case is None:

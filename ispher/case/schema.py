@@ -29,7 +29,7 @@ from pydantic_core import PydanticCustomError, PydanticUndefined
 
 __all__ = [
     "Case", "Fluid", "Particles", "Tank", "Wall", "FluidBlock", "Geometry", "Boundaries",
-    "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Time", "Output", "Guards", "Probe",
+    "Physics", "Turbulence", "PPE", "AlphaAuto", "FreeSurface", "Shifting", "Time", "Output", "Guards", "Probe",
     "Waves", "Solitary", "Porous", "PorousZone", "PorousInterface", "Absorbing", "Absorber", "Paddle", "Goring", "PaddleSeries", "PROBE_KEYS", "Structure",
     "structure_points",
     "describe_schema", "wall_polylines", "check_semantics", "format_loc", "Loc",
@@ -235,6 +235,10 @@ class Boundaries(_Model):
         "line (in D0) is put back at this distance and loses its velocity into the wall; "
         "each such correction is counted (summary.json wall_contacts). 0 switches it off. "
         "Not in the thesis: see docs/method.md.", ge=0.0, le=0.5)
+    dummy_pressure: Literal["hydrostatic", "wall"] = _field(
+        "hydrostatic", "Pressure a dummy particle carries into the pressure gradient: 'hydrostatic' "
+        "(its nearest wall particle's pressure plus the hydrostatic head between them, P_w + rho0 g . "
+        "(x_d - x_w); ispher's default) or 'wall' (P_w alone, thesis 3.6.1).")
 
 
 class Turbulence(_Model):
@@ -266,6 +270,11 @@ class Physics(_Model):
         "Shao 2002 / Morris form, nu = fluid.viscosity) or 'none'.")
     turbulence: Turbulence | None = _field(
         None, "SPS turbulence, e.g. {model: sps, cs: 0.12}; null (the default) for none.")
+    pressure_gradient: Literal["renormalised", "symmetric"] = _field(
+        "renormalised", "Pressure gradient of the correction step: 'renormalised' (the "
+        "difference form with the kernel-gradient correction of Bonet & Lok 1999; ispher's "
+        "default: the symmetric form is unstable under a background pressure, docs/method.md) or "
+        "'symmetric' (thesis eq. 2.26). free_surface.model 'ghost' needs 'renormalised'.")
 
 
 class AlphaAuto(_Model):
@@ -309,6 +318,13 @@ class PPE(_Model):
         "compression", "Density term of the source: 'compression' lets only rho* > rho0 "
         "enter it (free-surface deficits do not pull particles together); 'full' is the "
         "term as written in the thesis.")
+    density_expansion: Literal["full_support", "never"] = _field(
+        "full_support", "With density_source 'compression': where a density deficit counts as "
+        "expansion. 'full_support': where the kernel support is complete (near the surface the "
+        "divergence estimate stands in); 'never': only rho* > rho0 enters.")
+    well_balanced: bool = _field(
+        True, "Replace gravity's share of the source terms by the discrete hydrostatic balance, "
+        "so that water at rest has no source (not in the thesis; docs/method.md).")
     on_failure: Literal["stop", "warn"] = _field(
         "stop", "What a PPE solve that does not converge does: stop the run (status "
         "'failed') or warn and continue.")
@@ -351,7 +367,7 @@ class PPE(_Model):
 
 
 class FreeSurface(_Model):
-    """Free-surface particle detection (p = 0 there)."""
+    """Free-surface detection, the pressure condition there, and spray."""
 
     beta: Real = _field(
         0.95, "Density threshold: a particle with rho* < beta rho0 is on the free surface.",
@@ -359,6 +375,66 @@ class FreeSurface(_Model):
     div_r: Real = _field(
         1.5, "Position-divergence threshold (Lee et al. 2008): div r below it marks a "
         "free-surface particle.", ge=0.0, le=3.0)
+    model: Literal["ghost", "dirichlet"] = _field(
+        "ghost", "Pressure condition at the free surface: 'ghost' (P = 0 on the surface line, "
+        "ghost particles fill the missing kernel support; needs physics.pressure_gradient "
+        "'renormalised'; ispher's default) or 'dirichlet' (P = 0 on the flagged surface "
+        "particles, thesis 3.6.2).")
+    clamp_passes: Integer = _field(
+        0, "With the ghost model: PPE re-solves per step that fix surface particles whose "
+        "pressure came out negative at P = 0. 0 keeps negative pressures (the switching "
+        "destabilised collapsing air pockets; docs/method.md).", ge=0, le=5)
+    spray_support: Real = _field(
+        0.5, "Spray: a fluid particle with fewer neighbours within 2h than this fraction of a "
+        "full support's (20 at h = 1.3 D0) has P = 0 and flies ballistically. 0 = off.",
+        ge=0.0, le=1.0)
+    spray_cfl: Real = _field(
+        0.5, "Courant number of the spray (ballistic particles): its fastest particle may move "
+        "this many D0 per step while the bulk keeps time.cfl; used when larger than time.cfl "
+        "(0 = the spray counts as bulk).", ge=0.0, le=2.0)
+
+
+class Shifting(_Model):
+    """Particle shifting (not in the thesis): small displacements down the particle-concentration
+    gradient that keep the particle distribution ordered (Xu et al. 2009, Lind et al. 2012,
+    Skillen et al. 2013). Why each part is there, and what it costs: docs/method.md and
+    docs/stability.md."""
+
+    constant: Real = _field(
+        0.01, "Constant-rate shift coefficient: D = constant hs^2 per step (Lind et al. 2012). "
+        "0 = off.", ge=0.0, le=0.2)
+    near_surface: Literal["surface_tangential", "off"] = _field(
+        "surface_tangential", "The constant-rate shift at the free surface: 'surface_tangential' "
+        "(surface particles along the surface only, all others fully) or 'off' (none within 2h "
+        "of the surface).")
+    clump: Real = _field(
+        0.1, "With ppe.alpha = 0 only (no density term keeps particles apart): the constant-rate "
+        "coefficient of a particle closer than clump_distance to a fluid neighbour. 0 = off.",
+        ge=0.0, le=0.5)
+    clump_distance: Real = _field(0.7, "Distance below which clump applies, in D0.", gt=0.0, le=1.0)
+    at_rest: Real = _field(
+        0.07, "Extra constant-rate coefficient while the water is at rest, gated by (1 - s^2/u_g^2)^2 "
+        "with s the largest fluid speed (with a memory) and u_g = rest_speed sqrt(g H). 0 = off.",
+        ge=0.0, le=0.5)
+    rest_speed: Real = _field(
+        0.005, "Speed above which the water counts as moving (the at_rest gate shuts), over "
+        "sqrt(g H), H the tallest fluid block.", ge=0.0, le=0.1)
+    rest_memory: Real = _field(
+        25.0, "Memory time of the largest speed s of the at_rest gate, over sqrt(H/g), so that "
+        "a standing wave keeps the gate shut.", gt=0.0, le=1000.0)
+    velocity: Real = _field(
+        2.0, "Velocity-scaled shift coefficient A: D = A hs |u| dt (Skillen et al. 2013). 0 = off.",
+        ge=0.0, le=10.0)
+    velocity_scale: Literal["speed", "strain"] = _field(
+        "speed", "What scales the velocity-scaled shift: 'speed' (D = A hs |u| dt) or 'strain' "
+        "(D = A hs^2 |S| dt, |S| the strain rate: Galilean invariant; an experiment).")
+    velocity_near_surface: Literal["near_tangential", "surface_tangential", "off"] = _field(
+        "near_tangential", "The velocity-scaled shift near the free surface: 'near_tangential' "
+        "(every particle within 2h of the surface along it), 'surface_tangential' (surface "
+        "particles only) or 'off' (none within 2h of the surface).")
+    kernel_h: Real = _field(
+        0.9, "Smoothing length of the shifting kernel, in D0 (the square lattice is stable for it).",
+        ge=0.5, le=2.0)
 
 
 class Time(_Model):
@@ -712,6 +788,11 @@ class PorousInterface(_Model):
         "to measure its effect.")
     width: PositiveReal = _field(4.0, "Total width of the interface zone, in D0, centred on the "
                                  "porous boundary (thesis: 4 D0, 2 D0 on each side).")
+    gradient: Literal["across", "jump"] = _field(
+        "across", "Pressure gradient of a particle near an interface: 'across' (every neighbour's "
+        "plain pressure: the kink of P there is smeared over 2h) or 'jump' (a neighbour across the "
+        "interface counts with its pressure carried over the kink that the bed's drag makes; right "
+        "in a Darcy column, worse pressure pairs under a solitary wave over a bed: docs/porous.md).")
 
 
 class Porous(_Model):
@@ -747,6 +828,7 @@ class Case(_Model):
     boundaries: Boundaries = _field(default_factory=Boundaries, doc=Boundaries.__doc__ or "")
     physics: Physics = _field(default_factory=Physics, doc=Physics.__doc__ or "")
     ppe: PPE = _field(default_factory=PPE, doc=PPE.__doc__ or "")
+    shifting: Shifting = _field(default_factory=Shifting, doc=Shifting.__doc__ or "")
     free_surface: FreeSurface = _field(default_factory=FreeSurface,
                                        doc=FreeSurface.__doc__ or "")
     time: Time = _field(..., Time.__doc__ or "")
@@ -766,7 +848,8 @@ class Case(_Model):
         if info.context and info.context.get(SKIP_SEMANTICS):
             return self
         problems = check_semantics(geometry=self.geometry, particles=self.particles,
-                                   probes=self.probes, time=self.time, waves=self.waves)
+                                   probes=self.probes, time=self.time, waves=self.waves,
+                                   physics=self.physics, free_surface=self.free_surface)
         if problems:
             raise ValueError("; ".join(f"{format_loc(loc)}: {msg}" for loc, msg in problems))
         return self
@@ -1328,14 +1411,17 @@ def _wave_problems(waves: Waves, geometry: Geometry | None, walls: _Walls | None
 def check_semantics(*, geometry: Geometry | None = None, particles: Particles | None = None,
                     probes: tuple[Probe, ...] | None = None,
                     time: Time | None = None,
-                    waves: Waves | None = None) -> list[tuple[Loc, str]]:
+                    waves: Waves | None = None,
+                    physics: Physics | None = None,
+                    free_surface: FreeSurface | None = None) -> list[tuple[Loc, str]]:
     """Consistency checks across fields, as (key path, message) pairs.
 
     Walls: at least one; unique names; no zero-length segments or self-crossings; no
     two walls crossing or overlapping (touching at an end point is fine). Fluid blocks:
     at least 2 * spacing per side, inside the tank, not entirely on the solid side of
     a wall, not overlapping each other. Probes: unique names, within 2 * spacing of a
-    wall. Time: dt_initial <= dt_max. Any argument may be None (its section failed
+    wall. Time: dt_initial <= dt_max. The ghost free-surface model needs the renormalised
+    pressure gradient. Any argument may be None (its section failed
     field validation): the checks needing it are skipped and the others still run, so
     one message can list everything.
     """
@@ -1374,4 +1460,9 @@ def check_semantics(*, geometry: Geometry | None = None, particles: Particles | 
         if time.dt_initial > time.dt_max:
             out.append((("time", "dt_initial"), f"= {time.dt_initial!r}: must be <= "
                         f"time.dt_max = {time.dt_max!r} s"))
+    if physics is not None and free_surface is not None and free_surface.model == "ghost" \
+            and physics.pressure_gradient != "renormalised":
+        out.append((("free_surface", "model"), f"= 'ghost' needs physics.pressure_gradient = 'renormalised' "
+                    f"(the ghost moments enter the corrected gradient), not {physics.pressure_gradient!r}; "
+                    "with 'symmetric' use free_surface.model = 'dirichlet'"))
     return out
