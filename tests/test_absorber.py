@@ -108,7 +108,10 @@ def _reflection(sets):
     assert res.status == "ok", res.reason
     t, eta = np.asarray(sim.series["t"]), np.asarray(sim.series["G_ref"])
     c, k = celerity(A, D, G), wave_number(A, D)
-    i = int(np.argmax(eta))
+    # the incident crest: the highest sample before anything can have come back from the wall 8 d on
+    # (the echo of a fixed wall may come back higher than the incident crest: the coarse wave's own gain)
+    arrival = t[int(np.argmax(eta > 0.5 * A))]
+    i = int(np.argmax(np.where(t < arrival + 8.0 * D / c, eta, -np.inf)))
     later = t > t[i] + 3.0 / (k * c)  # the incident wave is below 1 % of A
     return eta[later].max(), eta[i], sim
 
@@ -116,7 +119,9 @@ def _reflection(sets):
 def test_the_absorbing_wall_sends_back_far_less_than_a_fixed_wall():
     """D0 = d/6, the wall 8 d after G_ref, to 4.6 s (the fixed wall's echo passes G_ref by 4.2 s).
     Held still (waves.absorber: null), the wall sends the crest back: G_ref's later record reaches
-    the incident height (measured: 0.94 of it). Moving, what comes back is under a fifth of that
+    the incident height (measured: 0.94 of it in session 17; 1.10 in session 18's environment, numpy 2.4.6
+    and scipy 1.17.1, where the paddle cases' state differs from session 17's in the last bits with
+    the same code). Moving, what comes back is under a fifth of that
     (measured: 0.09), the wall moved by the wave's volume over the depth (within 10 % of 2A/(kd);
     measured -1.9 %), and no particle crossed it.
     (The validation at d/10 with a reference run: tools/validate_solitary.py --reflection --absorber.)"""
