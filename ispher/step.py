@@ -703,7 +703,7 @@ class ISPHStep:
         dr = np.zeros((nf, 2))
         # surface particles shift along the surface only (their truncated support gives a spurious
         # outward grad C); the shifting kernel's support (1.8 D0) is complete from the second row on
-        tang = surface if self.shifting.near_surface == "surface_tangential" else near
+        tang = surface if self.shifting.near_surface == "surface_tangential" else near  # "near_tangential", "off"
         vtang = surface if self.shifting.velocity_near_surface == "surface_tangential" else near
         parts = []  # (coefficient, tangential mask) of each shift; one concentration gradient serves both
         speed = np.sqrt(np.einsum("ij,ij->i", u[:nf], u[:nf]))  # the rest gate's and the velocity-scaled shift's

@@ -61,6 +61,11 @@ def _false_is_none(v: Any) -> Any:
     return "none" if v is False else v
 
 
+def _false_is_off(v: Any) -> Any:
+    # the same, for a switch whose "none" is spelt "off"
+    return "off" if v is False else v
+
+
 Real = Annotated[float, BeforeValidator(_not_bool_number)]
 Integer = Annotated[int, BeforeValidator(_not_bool_int)]
 # Constraints go before the validator so the JSON schema shows minimum/maximum.
@@ -403,10 +408,12 @@ class Shifting(_Model):
     constant: Real = _field(
         0.01, "Constant-rate shift coefficient: D = constant hs^2 per step (Lind et al. 2012). "
         "0 = off.", ge=0.0, le=0.2)
-    near_surface: Literal["surface_tangential", "off"] = _field(
+    near_surface: Annotated[Literal["surface_tangential", "near_tangential", "off"],
+                            BeforeValidator(_false_is_off)] = _field(
         "surface_tangential", "The constant-rate shift at the free surface: 'surface_tangential' "
-        "(surface particles along the surface only, all others fully) or 'off' (none within 2h "
-        "of the surface).")
+        "(surface particles along the surface only, all others fully), 'near_tangential' (every "
+        "particle within 2h of the surface along it; an experiment: it damps a standing wave and "
+        "disorders a solitary one, docs/stability.md) or 'off' (none within 2h of the surface).")
     clump: Real = _field(
         0.1, "With ppe.alpha = 0 only (no density term keeps particles apart): the constant-rate "
         "coefficient of a particle closer than clump_distance to a fluid neighbour. 0 = off.",
@@ -428,7 +435,8 @@ class Shifting(_Model):
     velocity_scale: Literal["speed", "strain"] = _field(
         "speed", "What scales the velocity-scaled shift: 'speed' (D = A hs |u| dt) or 'strain' "
         "(D = A hs^2 |S| dt, |S| the strain rate: Galilean invariant; an experiment).")
-    velocity_near_surface: Literal["near_tangential", "surface_tangential", "off"] = _field(
+    velocity_near_surface: Annotated[Literal["near_tangential", "surface_tangential", "off"],
+                                     BeforeValidator(_false_is_off)] = _field(
         "near_tangential", "The velocity-scaled shift near the free surface: 'near_tangential' "
         "(every particle within 2h of the surface along it), 'surface_tangential' (surface "
         "particles only) or 'off' (none within 2h of the surface).")
