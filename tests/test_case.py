@@ -414,6 +414,18 @@ def test_direct_construction_runs_semantic_checks():
                        "fluid_blocks": [{"origin": [0.5, 0.0], "size": [1.0, 0.5]}]})
 
 
+
+def test_the_case_keys_page_is_current():
+    """docs/case_keys.md is `ispher check --schema` (python tools/write_case_keys.py rewrites it)."""
+    import sys
+
+    from conftest import ROOT
+
+    sys.path.insert(0, str(ROOT / "tools"))
+    from write_case_keys import PAGE, page
+
+    assert PAGE.read_text() == page(), "docs/case_keys.md is out of date: run python tools/write_case_keys.py"
+
 # ------------------------------------------------------------------ helpers
 def test_wall_polylines_tank_first(tmp_path):
     case = load_case(write(tmp_path, MINIMAL))
