@@ -54,3 +54,22 @@ def test_particles_stay_at_rest(at_rest):
 
 def test_no_particle_through_a_wall(at_rest):
     assert at_rest[2] == 0
+
+
+@pytest.mark.parametrize("alpha", [0.0, 0.05, 1.0])
+def test_the_scheme_as_the_thesis_writes_it_does_not_hold_the_tank(alpha):
+    """Why ispher's defaults depart from the thesis (README, docs/method.md): the same tank with
+    the thesis's symmetric gradient, Dirichlet surface, wall-pressure dummies, no hydrostatic
+    balance and no shifting (ispher.step.THESIS_AS_WRITTEN) moves at over 10 times the 1 % of
+    sqrt(g H) allowed within 1 s, at each alpha (measured at D0 = 0.04 m: 0.59, 0.37 and 0.88 m/s
+    for alpha = 0, 0.05 and 1, against 0.0198 m/s)."""
+    from ispher.case import case_from_dict
+    from ispher.step import THESIS_AS_WRITTEN
+    from conftest import tank_case
+
+    case = case_from_dict(tank_case(d0=0.04, alpha=alpha, end=1.0), source="<thesis>", overrides=THESIS_AS_WRITTEN)
+    sim = Simulation(case, progress=False)
+    v_max = []
+    result = sim.run(on_step=[lambda s, r: v_max.append(r.v_max)])
+    assert result.status == "ok", result.reason
+    assert max(v_max) > 10 * 0.01 * np.sqrt(G * DEPTH), max(v_max)
