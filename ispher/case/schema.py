@@ -430,8 +430,9 @@ class Shifting(_Model):
         25.0, "Memory time of the largest speed s of the at_rest gate, over sqrt(H/g), so that "
         "a standing wave keeps the gate shut.", gt=0.0, le=1000.0)
     velocity: Real = _field(
-        2.0, "Velocity-scaled shift coefficient A: D = A hs |u| dt (Skillen et al. 2013). 0 = off.",
-        ge=0.0, le=10.0)
+        2.0, "Velocity-scaled shift coefficient A: D = A hs |u| dt (Skillen et al. 2013), or "
+        "D = A hs^2 |S| dt with velocity_scale 'strain' (tried at A = 20 and 60). 0 = off.",
+        ge=0.0, le=100.0)
     velocity_scale: Literal["speed", "strain"] = _field(
         "speed", "What scales the velocity-scaled shift: 'speed' (D = A hs |u| dt) or 'strain' "
         "(D = A hs^2 |S| dt, |S| the strain rate: Galilean invariant; an experiment).")
