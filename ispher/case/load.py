@@ -386,15 +386,16 @@ class _Reporter:
 
 
 def _semantic_inputs(data: dict) -> dict[str, Any]:
-    """Validate the sections the semantic checks need one by one; None where invalid."""
+    """Validate the sections the semantic checks need one by one; None where invalid. A section
+    left out counts as ``missing``: None (skip its checks), or its defaults where it has them."""
     ctx = {SKIP_SEMANTICS: True}
     out: dict[str, Any] = {}
-    for key, adapter in (("geometry", TypeAdapter(Geometry)), ("particles", TypeAdapter(Particles)),
-                         ("probes", TypeAdapter(tuple[Probe, ...])), ("time", TypeAdapter(Time)),
-                         ("waves", TypeAdapter(Waves)), ("physics", TypeAdapter(Physics)),
-                         ("free_surface", TypeAdapter(FreeSurface))):
+    for key, model, missing in (("geometry", Geometry, None), ("particles", Particles, None),
+                                ("probes", tuple[Probe, ...], ()), ("time", Time, None), ("waves", Waves, None),
+                                ("physics", Physics, {}), ("free_surface", FreeSurface, {})):
+        adapter = TypeAdapter(model)
         try:
-            value = data.get(key, {"probes": (), "physics": {}, "free_surface": {}}.get(key))
+            value = data.get(key, missing)
             out[key] = None if value is None else adapter.validate_python(value, context=ctx)
         except ValidationError:
             out[key] = None
