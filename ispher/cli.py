@@ -19,11 +19,16 @@ EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 130
 def _load(case_file, overrides):
     from .case import CaseError, load_case
 
+    from .case.inert import inert_options
+
     try:
-        return load_case(case_file, overrides=list(overrides))
+        case = load_case(case_file, overrides=list(overrides))
     except CaseError as err:
         click.echo(f"ispher: invalid case\n{err}", err=True)
         sys.exit(EXIT_BAD_INPUT)
+    for item in inert_options(case):
+        click.echo(f"ispher: warning: {case_file}: {item}", err=True)
+    return case
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})

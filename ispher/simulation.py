@@ -338,6 +338,8 @@ class Simulation:
         iters = np.asarray(self.diag["ppe_iterations"]) if self.diag["ppe_iterations"] else np.zeros(1)
         dts = np.asarray(self.diag["dt"]) if self.diag["dt"] else np.zeros(1)
         P = self.particles
+        from .case.inert import inert_options
+
         summary = build_summary(
             status=status, reason=reason, n_fluid=P.n_fluid, n_boundary=P.n_boundary, n_steps=self.n_steps,
             t_end=self.t, wall_time_s=wall, probes={k: np.asarray(v) for k, v in self.series.items()},
@@ -351,7 +353,8 @@ class Simulation:
                    "ppe_iterations_mean": float(iters.mean()), "ppe_iterations_max": int(iters.max()),
                    "dt_min": float(dts.min()), "dt_max": float(dts.max()),
                    "particle_steps_per_s": P.n_fluid * self.n_steps / wall if wall > 0 else 0.0,
-                   "numba_threads": _numba_threads(), **self._absorber_summary()})
+                   "numba_threads": _numba_threads(), **self._absorber_summary(),
+                   "warnings": [str(item) for item in inert_options(case)]})
         if self.out_dir is not None:
             write_summary(self.out_dir / "summary.json", summary)
         return RunResult(status, reason, summary, self.out_dir)

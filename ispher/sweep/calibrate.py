@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .measures import read_series, series_rms
-from .members import SweepError, Variation, expand, format_value, resolve_members
+from .members import SweepError, Variation, expand, format_value, resolve_members, warn_inert_options
 from .runner import make_backend, run_members
 
 __all__ = ["Target", "Evaluation", "CalibrationResult", "CalibrationFailed", "parse_target", "parse_range",
@@ -278,8 +278,8 @@ def calibrate(case_file: str | Path, *, key: str, target: str, lo: float, hi: fl
 
     lo, hi = float(lo), float(hi)
     ends = expand([Variation(key, (lo, hi))])
-    resolve_members(case_file, ends, base_overrides=base_overrides,  # the key and both ends are valid
-                    varied_label=f"--key {{key}} --range {lo:g}:{hi:g}")
+    warn_inert_options(resolve_members(case_file, ends, base_overrides=base_overrides,  # the key and both ends are valid
+                                       varied_label=f"--key {{key}} --range {lo:g}:{hi:g}"))
     probe_names = [p.name for p in load_case(case_file, overrides=[*base_overrides, *ends[0].overrides]).probes]
     tgt = parse_target(target, probe_names)
     tol = (0.01 * abs(tgt.value) if tgt.signed else 0.0) if tol is None else float(tol)

@@ -10,7 +10,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from .members import SweepError, Variation, expand, resolve_members
+from .members import SweepError, Variation, expand, resolve_members, warn_inert_options
 from .runner import MemberOutcome, SweepProgress, make_backend, run_members
 from .table import metric_column, plot_metric, sweep_rows, write_sweep_csv
 
@@ -53,6 +53,7 @@ def run_sweep(case_file: str | Path, variations: Sequence[Variation], *, out_dir
         raise SweepError(["give at least one --vary KEY=SPEC"])
     members = expand(variations)
     resolved = resolve_members(case_file, members, base_overrides=base_overrides)
+    warn_inert_options(resolved)
     probe_names = list(dict.fromkeys(p.name for r in resolved for p in r.case.probes))
     column = metric_column(metric, probe_names)
     backend = backend or make_backend(jobs=jobs, scheduler=scheduler)

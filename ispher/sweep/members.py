@@ -24,7 +24,7 @@ from typing import Any
 import yaml
 
 __all__ = ["SweepError", "Variation", "Member", "ResolvedMember", "parse_spec", "parse_vary",
-           "expand", "member_overrides", "resolve_members", "case_fingerprint", "format_value"]
+           "expand", "member_overrides", "resolve_members", "case_fingerprint", "format_value", "warn_inert_options"]
 
 #: grid points are rounded to this many significant digits (0.1 * 3 -> 0.3, not 0.30000000000000004)
 SIGNIFICANT_DIGITS = 12
@@ -256,3 +256,24 @@ def resolve_members(case_file: str | Path, members: Sequence[Member], *, base_ov
                     for m, lines in per_member for p in lines]
         raise SweepError(problems)
     return resolved
+
+
+def warn_inert_options(resolved: Sequence[ResolvedMember], stream=None) -> list[str]:
+    """Print (to stderr) each case option that has no effect in some members, once, with how many
+    (:func:`ispher.case.inert.inert_options`); returns the lines printed."""
+    import sys
+
+    from ..case.inert import inert_options
+
+    where: dict[str, list[str]] = {}
+    for r in resolved:
+        for item in inert_options(r.case):
+            where.setdefault(str(item), []).append(r.member.name)
+    lines = []
+    for text, names in where.items():
+        scope = "" if len(names) == len(resolved) else \
+            f" (in {len(names)} of {len(resolved)} members: {', '.join(names[:3])}{', ...' if len(names) > 3 else ''})"
+        lines.append(f"ispher: warning: {text}{scope}")
+    for line in lines:
+        print(line, file=stream or sys.stderr)
+    return lines
