@@ -184,3 +184,46 @@ def _wall_side(x, P, scene, offsets, indices):
     return ops.density_divergence_and_wall_side(x, np.zeros_like(x), P.mass, P.n_fluid, P.n_centre, offsets, indices,
                                                 scene.h, kernel_norm(scene.h), P.wall_of, P.wall_normal,
                                                 P.wall_normal2)[2]
+
+
+def test_a_wall_of_a_fractional_number_of_cells_keeps_the_fluid_lattice():
+    """A segment of 22.5 D0 (``segment_cells``): cells of exactly D0 on the fluid lattice, the end cut at
+    the segment's end; a whole number keeps its equal cells; an inclined one keeps L / round(L / D0)."""
+    from ispher.geometry.walls import segment_cells
+
+    d = 0.02
+    centres, lengths, step, equal = segment_cells([0.0, 0.45], [0.0, 0.0], d)  # a side wall, top down
+    y = 0.45 - centres
+    assert not equal and step == d
+    # every cell but the top one is centred on a fluid row; the top one is [0.44, 0.45]
+    assert np.allclose(np.sort(y), np.r_[(np.arange(22) + 0.5) * d, 0.445])
+    assert np.isclose(lengths.sum(), 0.45) and np.isclose(lengths.min(), 0.5 * d)
+    # a short end cell (under D0/2) merges into its neighbour
+    centres, lengths, _, _ = segment_cells([0.0, 0.0], [0.405, 0.0], d)
+    assert len(centres) == 20 and np.isclose(lengths[-1], 1.25 * d) and np.allclose(lengths[:-1], d)
+    # phase: a block origin at x = 0.013 puts the cells' edges on 0.013 + i D0
+    centres, _, _, _ = segment_cells([0.0, 0.0], [0.405, 0.0], d, phase=(0.013, 0.0))
+    assert np.allclose(centres[1:-1] - 0.013, (np.arange(1, len(centres) - 1) - 0.5) * d)
+    centres, lengths, step, equal = segment_cells([0.0, 0.0], [0.4, 0.0], d)
+    assert equal and len(centres) == 20 and step == 0.4 / 20
+    centres, lengths, step, equal = segment_cells([0.0, 0.0], [0.3, 0.2], d)
+    assert equal and len(centres) == round(np.hypot(0.3, 0.2) / d)
+
+
+def test_water_at_rest_beside_a_wall_of_a_fractional_number_of_cells_stays_at_rest():
+    """The tank at rest with side walls of 22.5 D0 (0.45 m at D0 = 0.02 m): before the lattice-phase
+    cells, its wall particles stood up to D0/2 between the water's rows and the first 7 steps reached
+    0.65 m/s; now it holds as the 0.46 m tank does (1 % of sqrt(g H) allowed)."""
+    from conftest import tank_case
+    from ispher.case import case_from_dict
+    from ispher.simulation import Simulation
+
+    speeds = []
+    for height in (0.45, 0.46):
+        data = tank_case(d0=0.02, width=0.4, depth=0.3, end=0.05)
+        data["geometry"]["tank"]["height"] = height
+        sim = Simulation(case_from_dict(data, source="<tank>"), progress=False)
+        assert sim.run().status == "ok"
+        speeds.append(max(sim.diag["v_max"]))
+    assert speeds[0] < 0.01 * np.sqrt(9.81 * 0.3), speeds
+    assert speeds[0] < 2.0 * speeds[1], speeds

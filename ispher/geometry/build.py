@@ -88,7 +88,9 @@ def build(case) -> tuple[Particles, Scene]:
 
     polylines = wall_polylines(case)
     moving = moving_walls(case)
-    walls = build_walls(polylines, spacing=dw, n_layers=n_layers, moving=moving)
+    # the walls' cells follow the fluid lattice where a segment is not a whole number of them
+    walls = build_walls(polylines, spacing=dw, n_layers=n_layers, moving=moving,
+                        blocks=[(b.origin, b.size) for b in case.geometry.fluid_blocks])
 
     xf = np.concatenate([block_lattice(b.origin, b.size, d0) for b in case.geometry.fluid_blocks])
     waves = case.waves

@@ -30,6 +30,8 @@ class WallParticles:
     #: convex corner (both segments' end cells fall on it), else ``normal``. The fluid there is
     #: outside the solid if it is in front of either segment: distance = max over the two
     normal2: np.ndarray | None = None
+    #: (nw,) the length of wall line each wall particle stands for (its cell), m
+    cell_length: np.ndarray | None = None
 
 
 def _segments(polylines):
@@ -72,15 +74,58 @@ def signed_side(points, polylines):
     return best_side
 
 
-def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, ...] = ()) -> WallParticles:
+def segment_cells(a, b, spacing: float, phase=(0.0, 0.0)) -> tuple[np.ndarray, np.ndarray, float, bool]:
+    """The wall cells of the segment ``a -> b``: (centres and lengths along it from ``a``, the step of
+    the layers behind it and of the rows past its ends, whether the cells are equal).
+
+    A horizontal or vertical segment keeps cells of exactly ``D_w`` on the lattice ``phase + (i + 1/2) D_w``
+    (the fluid's), the cells at its two ends cut by the end and merged into their neighbour when shorter
+    than ``D_w / 2``; its layers step ``D_w``. When it starts on a lattice line and is a whole number ``m``
+    of cells long (to round-off), that is ``m`` equal cells of ``L / m``, computed as before session 19.
+    Before, every segment was cut into ``round(L / D_w)`` equal cells from its start, which drift off the
+    fluid's rows along it or sit between them from the start: a side wall of 22.5 D0 put its wall particles
+    up to D0/2 between the rows of the water at rest beside it, whose first steps then reached 0.65 m/s
+    (D0 = 0.02 m; ``tests/test_geometry.py``). An inclined segment keeps the equal cells: the lattice meets
+    it at no fixed phase anyway.
+    """
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    length = float(np.linalg.norm(b - a))
+    m = max(int(round(length / spacing)), 1)
+    axis = np.flatnonzero(np.abs(b - a) > 1e-12 * max(length, spacing))
+    whole = abs(length - m * spacing) <= 1e-9 * max(length, spacing)
+    k = int(axis[0]) if len(axis) == 1 else -1
+    o = float(np.asarray(phase, float)[k]) if k >= 0 else 0.0
+    offset = (a[k] - o) / spacing - round((a[k] - o) / spacing) if k >= 0 else 0.0
+    if k < 0 or (whole and abs(offset) <= 1e-9 * max(1.0, abs(a[k] - o) / spacing)):
+        ds = length / m
+        return (np.arange(m) + 0.5) * ds, np.full(m, ds), ds, True
+    sign = 1.0 if b[k] > a[k] else -1.0
+    # lattice lines o + i D_w strictly inside the segment, in the distance from a
+    lines = o + spacing * np.arange(np.floor((min(a[k], b[k]) - o) / spacing), np.ceil((max(a[k], b[k]) - o) / spacing) + 1)
+    cuts = np.sort(sign * (lines - a[k]))
+    tol = 1e-9 * spacing
+    cuts = cuts[(cuts > tol) & (cuts < length - tol)]
+    edges = np.concatenate([[0.0], cuts, [length]])
+    if len(edges) > 2 and edges[1] - edges[0] < 0.5 * spacing:
+        edges = np.delete(edges, 1)
+    if len(edges) > 2 and edges[-1] - edges[-2] < 0.5 * spacing:
+        edges = np.delete(edges, -2)
+    return 0.5 * (edges[1:] + edges[:-1]), np.diff(edges), spacing, False
+
+
+def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, ...] = (),
+                blocks=()) -> WallParticles:
     """Wall and dummy particles for named polylines ``[(name, (k, 2) points), ...]``.
 
-    Each segment is cut into ``m = round(L / D_w)`` cells; particles sit at the
+    Each segment is cut into cells (:func:`segment_cells`); particles sit at the
     cell centres, the wall layer half a spacing behind the line and the dummy
     layers ``k + 1/2`` spacings behind it. A fluid lattice that starts on the line
     (first row D0/2 in front of it) thus continues the wall lattice without a gap
     or an overlap, so wall particles have rho0 at rest and the density source is
-    not polluted at walls. The wall line itself is the physical wall.
+    not polluted at walls. The wall line itself is the physical wall. ``blocks`` are the
+    fluid blocks' ``(origin, size)``: a horizontal or vertical segment whose length is not a
+    whole number of cells keeps its cells on the lattice of the block nearest to its midpoint
+    (see :func:`segment_cells`).
 
     Walls named in ``moving`` (a piston) keep every dummy on their own solid side even where
     another wall's fluid side lies (behind a paddle standing on a floor), and their dummies
@@ -96,33 +141,53 @@ def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, 
             length = float(np.linalg.norm(b - a))
             t = (b - a) / length
             n = np.array([-t[1], t[0]])
-            m = max(int(round(length / spacing)), 1)
-            ds = length / m
-            lo = -(n_layers + 1) if i > 0 else 0
-            hi = m + (n_layers + 1) if i < nseg - 1 else m
-            j = np.arange(lo, hi)
-            inside = (j >= 0) & (j < m)
+            centres, lengths, ds, equal = segment_cells(a, b, spacing, _nearest_origin(blocks, 0.5 * (a + b)))
+            m = len(centres)
+            # past an interior vertex the rows go on by whole steps from the vertex
+            before = (np.arange(-(n_layers + 1), 0) + 0.5) * ds if i > 0 else np.zeros(0)
+            after = np.zeros(0)
+            if i < nseg - 1:
+                after = (np.arange(m, m + n_layers + 1) + 0.5) * ds if equal else \
+                    length + (np.arange(n_layers + 1) + 0.5) * ds
+            along = np.concatenate([before, centres, after])
+            inside = np.zeros(len(along), bool)
+            inside[len(before):len(before) + m] = True
+            cell = np.concatenate([np.full(len(before), ds), lengths, np.full(len(after), ds)])
             for k in range(n_layers + 1):
-                p = a + ((j + 0.5) * ds)[:, None] * t - (k + 0.5) * ds * n
+                p = a + along[:, None] * t - (k + 0.5) * ds * n
                 priority = np.where(inside & (k == 0), 0, 1 + k)
-                rows.append((p, np.repeat(n[None, :], len(j), axis=0), np.full(len(j), w), priority))
+                rows.append((p, np.repeat(n[None, :], len(along), axis=0), np.full(len(along), w), priority, cell,
+                             ~inside))
     pts = np.concatenate([r[0] for r in rows])
     nrm = np.concatenate([r[1] for r in rows])
     wid = np.concatenate([r[2] for r in rows])
     pri = np.concatenate([r[3] for r in rows])
+    cell = np.concatenate([r[4] for r in rows])
+    past = np.concatenate([r[5] for r in rows])  # rows extended past a vertex
     # wall particles first, then dummies layer by layer; drop fluid-side candidates, then duplicates
     order = np.argsort(pri, kind="stable")
-    pts, nrm, wid, pri = pts[order], nrm[order], wid[order], pri[order]
+    pts, nrm, wid, pri, cell, past = pts[order], nrm[order], wid[order], pri[order], cell[order], past[order]
     side = signed_side(pts, polylines)
     for name in moving:
         w = [n for n, _ in polylines].index(name)
         own = wid == w
         side[own] = signed_side(pts[own], [polylines[w]])
     ok = (pri == 0) | (side < -0.25 * spacing)
-    pts, nrm, wid, pri = pts[ok], nrm[ok], wid[ok], pri[ok]
+    pts, nrm, wid, pri, cell, past = pts[ok], nrm[ok], wid[ok], pri[ok], cell[ok], past[ok]
     cand_w, cand_n = pts[pri == 0], nrm[pri == 0]
     keep = _dedupe(pts, 0.5 * spacing)
-    pts, nrm, wid, pri = pts[keep], nrm[keep], wid[keep], pri[keep]
+    pts, nrm, wid, pri, cell, past = pts[keep], nrm[keep], wid[keep], pri[keep], cell[keep], past[keep]
+    # a row extended past a vertex fills a corner that its neighbour's rows leave empty; where it lies within
+    # 0.75 D_w of a neighbour's own particle (closer than any two of a lattice) the corner is filled already.
+    # Rows on one lattice coincide there and went as duplicates above; a segment cut by the fluid's lattice
+    # (segment_cells) ends between two of its cells, and a shallow corner's rows then fell between them:
+    # extra dummies under the toe of the Robertson reef's 1:12 slope shot its water off at 1.8 m/s
+    if past.any() and (~past).any():
+        dist, _ = cKDTree(pts[~past]).query(pts[past])
+        crowded = np.flatnonzero(past)[dist < 0.75 * spacing]
+        if crowded.size:
+            keep = np.setdiff1d(np.arange(len(pts)), crowded)
+            pts, nrm, wid, pri, cell = pts[keep], nrm[keep], wid[keep], pri[keep], cell[keep]
     is_wall = pri == 0
     # convex corners: a wall particle that absorbed another segment's end cell keeps its normal too
     nrm2 = nrm[is_wall].copy()
@@ -141,7 +206,18 @@ def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, 
                 idx = np.flatnonzero(pool)
                 nearest[sel] = idx[cKDTree(xw[idx]).query(xd[sel])[1]]
     return WallParticles(xw, nrm[is_wall], wid_w, xd, nearest,
-                         tuple(name for name, _ in polylines), wid_d, nrm2)
+                         tuple(name for name, _ in polylines), wid_d, nrm2, cell[is_wall])
+
+
+def _nearest_origin(blocks, point) -> tuple[float, float]:
+    """The origin of the block ``(origin, size)`` nearest to ``point`` (0, 0 without blocks)."""
+    best, origin = np.inf, (0.0, 0.0)
+    for o, size in blocks:
+        lo = np.asarray(o, float)
+        gap = np.maximum(np.maximum(lo - point, point - (lo + np.asarray(size, float))), 0.0)
+        if float(np.hypot(*gap)) < best:
+            best, origin = float(np.hypot(*gap)), (float(lo[0]), float(lo[1]))
+    return origin
 
 
 def _dedupe(points, radius):

@@ -14,7 +14,7 @@ dummy particles never change index, so a probe may keep their indices.
   bed (no overturning jet, no air pocket) and a bed that varies little over 2h.
 * ``ForceProbe`` (thesis 4.3, PHYSICS.md "F = sum P_i D0"): ``F = sum_i P_i ds_i`` over
   the wall particles of a face, ``ds_i`` the length of the wall cell each one stands for
-  (segment length / its number of cells); per unit width, N/m; on a plane face this is
+  (``WallParticles.cell_length``); per unit width, N/m; on a plane face this is
   the normal force, positive when the fluid pushes on the wall. A wall particle sits
   ``D_w/2`` behind the wall line, so its pressure is carried to the line by the
   hydrostatic Neumann gradient (the dummy-pressure rule of the step), ``P_i + rho0 g . n_i
@@ -213,9 +213,7 @@ def build_probe(pr, *, case, particles, scene):
             closer = dk < dist
             dist[closer], seg[closer] = dk[closer], k
         on = (seg >= first) & (seg <= last)
-        seg_len = np.linalg.norm(pts[1:] - pts[:-1], axis=1)
-        cells = np.maximum(np.rint(seg_len / scene.wall_spacing), 1.0)
-        ds = (seg_len / cells)[seg[on]]
+        ds = walls.cell_length[mine[on]]
         scale = 1.0
         if pr.normalise == "rho_g_d2":
             scale = 1.0 / (case.fluid.density * float(np.linalg.norm(case.fluid.gravity)) * pr.depth**2)
