@@ -205,7 +205,13 @@ def reflection(args, out, baseline):
     # the echo's front (3/k ahead of its crest, where eta = 1 % of A) at the celerity c (the
     # fastest) reaches G_ref after t_end: 2 (x_far - x_g) - 3/k >= c (t_end - t_inc)
     need = ref.x + (c * (t_end - t_inc) + 3.0 / k) / 2.0
-    length_ref = math.ceil((need - float(xs.min())) / d0) * d0
+    # the fluid block that reaches the far end keeps a whole number of columns there: at d/10 a tank of 7.62 m
+    # left 501.33 columns after the paddle (x = 0.1 m), a third of a cell of gap and a cut floor cell at the end
+    # wall, whose start-up disturbance reached G_ref at 4-5 s as a 2.6 mm trough, inside the echo's window
+    starts = [b.origin[0] for b in case.geometry.fluid_blocks
+              if any(abs(b.origin[0] + b.size[0] - e) < 1e-9 for e in (x_far, float(xs.max())))]
+    x0 = min(starts, default=float(xs.min()))
+    length_ref = x0 + math.ceil((need - x0) / d0 - 1e-9) * d0 - float(xs.min())
     ref_sets = [x for x in args.set if not x.startswith("waves.absorb")] + ["waves.absorbing=[]"] + \
         extended(case, length_ref, absorber_wall)
     ref_out = Path(args.reference) if args.reference else \
