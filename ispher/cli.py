@@ -18,7 +18,6 @@ EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 1, 2, 130
 
 def _load(case_file, overrides):
     from .case import CaseError, load_case
-
     from .case.inert import inert_options
 
     try:

@@ -135,20 +135,24 @@ def flat(args, out):
 def extended(case, length, absorber_wall=None):
     """--set overrides that lengthen the tank (and the fluid blocks reaching its far end) to ``length``.
     An absorbing wall (named ``absorber_wall``) goes: the fluid blocks ending at its face reach the new far end."""
-    tank = case.geometry.tank
-    if tank is None:
-        raise SystemExit("--reflection needs a case with geometry.tank (the reference run lengthens it)")
     sets = [f"geometry.tank.length={length!r}"]
-    ends = [tank.length]
     if absorber_wall is not None:
-        ends.append(wall_line(case, absorber_wall))
         kept = [w for w in case.geometry.walls if w.name != absorber_wall]
         sets += ["waves.absorber=null", "geometry.walls=" + json.dumps(
             [{"name": w.name, "points": [list(p) for p in w.points]} for w in kept])]
-    for i, b in enumerate(case.geometry.fluid_blocks):
-        if any(abs(b.origin[0] + b.size[0] - e) < 1e-9 for e in ends):
-            sets.append(f"geometry.fluid_blocks.{i}.size=[{length - b.origin[0]!r},{b.size[1]!r}]")
+    for i, b in far_blocks(case, absorber_wall):
+        sets.append(f"geometry.fluid_blocks.{i}.size=[{length - b.origin[0]!r},{b.size[1]!r}]")
     return sets
+
+
+def far_blocks(case, absorber_wall=None):
+    """``(index, block)`` of the fluid blocks that end at the tank's far end or at the absorbing wall's face."""
+    tank = case.geometry.tank
+    if tank is None:
+        raise SystemExit("--reflection needs a case with geometry.tank (the reference run lengthens it)")
+    ends = [tank.length] + ([wall_line(case, absorber_wall)] if absorber_wall is not None else [])
+    return [(i, b) for i, b in enumerate(case.geometry.fluid_blocks)
+            if any(abs(b.origin[0] + b.size[0] - e) < 1e-9 for e in ends)]
 
 
 def wall_line(case, name) -> float:
@@ -208,9 +212,7 @@ def reflection(args, out, baseline):
     # the fluid block that reaches the far end keeps a whole number of columns there: at d/10 a tank of 7.62 m
     # left 501.33 columns after the paddle (x = 0.1 m), a third of a cell of gap and a cut floor cell at the end
     # wall, whose start-up disturbance reached G_ref at 4-5 s as a 2.6 mm trough, inside the echo's window
-    starts = [b.origin[0] for b in case.geometry.fluid_blocks
-              if any(abs(b.origin[0] + b.size[0] - e) < 1e-9 for e in (x_far, float(xs.max())))]
-    x0 = min(starts, default=float(xs.min()))
+    x0 = min((b.origin[0] for _, b in far_blocks(case, absorber_wall)), default=float(xs.min()))
     length_ref = x0 + math.ceil((need - x0) / d0 - 1e-9) * d0 - float(xs.min())
     ref_sets = [x for x in args.set if not x.startswith("waves.absorb")] + ["waves.absorbing=[]"] + \
         extended(case, length_ref, absorber_wall)

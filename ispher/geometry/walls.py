@@ -101,7 +101,8 @@ def segment_cells(a, b, spacing: float, phase=(0.0, 0.0)) -> tuple[np.ndarray, n
         return (np.arange(m) + 0.5) * ds, np.full(m, ds), ds, True
     sign = 1.0 if b[k] > a[k] else -1.0
     # lattice lines o + i D_w strictly inside the segment, in the distance from a
-    lines = o + spacing * np.arange(np.floor((min(a[k], b[k]) - o) / spacing), np.ceil((max(a[k], b[k]) - o) / spacing) + 1)
+    first, last = np.floor((min(a[k], b[k]) - o) / spacing), np.ceil((max(a[k], b[k]) - o) / spacing)
+    lines = o + spacing * np.arange(first, last + 1)
     cuts = np.sort(sign * (lines - a[k]))
     tol = 1e-9 * spacing
     cuts = cuts[(cuts > tol) & (cuts < length - tol)]
@@ -158,25 +159,19 @@ def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, 
                 priority = np.where(inside & (k == 0), 0, 1 + k)
                 rows.append((p, np.repeat(n[None, :], len(along), axis=0), np.full(len(along), w), priority, cell,
                              ~inside))
-    pts = np.concatenate([r[0] for r in rows])
-    nrm = np.concatenate([r[1] for r in rows])
-    wid = np.concatenate([r[2] for r in rows])
-    pri = np.concatenate([r[3] for r in rows])
-    cell = np.concatenate([r[4] for r in rows])
-    past = np.concatenate([r[5] for r in rows])  # rows extended past a vertex
+    # per candidate: position, normal, wall index, priority, cell length, whether its row runs past a vertex
+    pts, nrm, wid, pri, cell, past = (np.concatenate(column) for column in zip(*rows))
     # wall particles first, then dummies layer by layer; drop fluid-side candidates, then duplicates
-    order = np.argsort(pri, kind="stable")
-    pts, nrm, wid, pri, cell, past = pts[order], nrm[order], wid[order], pri[order], cell[order], past[order]
+    pts, nrm, wid, pri, cell, past = _take(np.argsort(pri, kind="stable"), pts, nrm, wid, pri, cell, past)
     side = signed_side(pts, polylines)
     for name in moving:
         w = [n for n, _ in polylines].index(name)
         own = wid == w
         side[own] = signed_side(pts[own], [polylines[w]])
     ok = (pri == 0) | (side < -0.25 * spacing)
-    pts, nrm, wid, pri, cell, past = pts[ok], nrm[ok], wid[ok], pri[ok], cell[ok], past[ok]
+    pts, nrm, wid, pri, cell, past = _take(ok, pts, nrm, wid, pri, cell, past)
     cand_w, cand_n = pts[pri == 0], nrm[pri == 0]
-    keep = _dedupe(pts, 0.5 * spacing)
-    pts, nrm, wid, pri, cell, past = pts[keep], nrm[keep], wid[keep], pri[keep], cell[keep], past[keep]
+    pts, nrm, wid, pri, cell, past = _take(_dedupe(pts, 0.5 * spacing), pts, nrm, wid, pri, cell, past)
     # a row extended past a vertex fills a corner that its neighbour's rows leave empty; where it lies within
     # 0.75 D_w of a neighbour's own particle (closer than any two of a lattice) the corner is filled already.
     # Rows on one lattice coincide there and went as duplicates above; a segment cut by the fluid's lattice
@@ -186,8 +181,7 @@ def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, 
         dist, _ = cKDTree(pts[~past]).query(pts[past])
         crowded = np.flatnonzero(past)[dist < 0.75 * spacing]
         if crowded.size:
-            keep = np.setdiff1d(np.arange(len(pts)), crowded)
-            pts, nrm, wid, pri, cell = pts[keep], nrm[keep], wid[keep], pri[keep], cell[keep]
+            pts, nrm, wid, pri, cell = _take(np.setdiff1d(np.arange(len(pts)), crowded), pts, nrm, wid, pri, cell)
     is_wall = pri == 0
     # convex corners: a wall particle that absorbed another segment's end cell keeps its normal too
     nrm2 = nrm[is_wall].copy()
@@ -209,14 +203,19 @@ def build_walls(polylines, *, spacing: float, n_layers: int, moving: tuple[str, 
                          tuple(name for name, _ in polylines), wid_d, nrm2, cell[is_wall])
 
 
+def _take(index, *arrays):
+    """Each of ``arrays`` indexed by ``index`` (a mask, an order or a selection)."""
+    return tuple(a[index] for a in arrays)
+
+
 def _nearest_origin(blocks, point) -> tuple[float, float]:
     """The origin of the block ``(origin, size)`` nearest to ``point`` (0, 0 without blocks)."""
     best, origin = np.inf, (0.0, 0.0)
     for o, size in blocks:
         lo = np.asarray(o, float)
-        gap = np.maximum(np.maximum(lo - point, point - (lo + np.asarray(size, float))), 0.0)
-        if float(np.hypot(*gap)) < best:
-            best, origin = float(np.hypot(*gap)), (float(lo[0]), float(lo[1]))
+        distance = float(np.hypot(*np.maximum(np.maximum(lo - point, point - (lo + np.asarray(size, float))), 0.0)))
+        if distance < best:
+            best, origin = distance, (float(lo[0]), float(lo[1]))
     return origin
 
 

@@ -16,6 +16,7 @@ import itertools
 import json
 import math
 import re
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -261,8 +262,6 @@ def resolve_members(case_file: str | Path, members: Sequence[Member], *, base_ov
 def warn_inert_options(resolved: Sequence[ResolvedMember], stream=None) -> list[str]:
     """Print (to stderr) each case option that has no effect in some members, once, with how many
     (:func:`ispher.case.inert.inert_options`); returns the lines printed."""
-    import sys
-
     from ..case.inert import inert_options
 
     where: dict[str, list[str]] = {}
