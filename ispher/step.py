@@ -234,7 +234,7 @@ class ISPHStep:
         self.wall_contacts = 0
         self.solver = PPESolver(tol=case.ppe.tol, max_iter=case.ppe.max_iter,
                                 preconditioner=case.ppe.preconditioner, reuse_steps=case.ppe.amg_reuse_steps,
-                                rebuild_ratio=case.ppe.amg_rebuild_ratio)
+                                rebuild_ratio=case.ppe.amg_rebuild_ratio, smoother=case.ppe.smoother)
         self.timer = PhaseTimer()
         # the discretisation (case keys; the module docstring says why each default departs from the thesis)
         self.gradient_form = case.physics.pressure_gradient

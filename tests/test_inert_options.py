@@ -54,6 +54,7 @@ RULES = [
     ("ppe.density_expansion=never", ["ppe.alpha=0"], ["ppe.alpha=0.05"], "dam"),
     ("ppe.density_expansion=never", ["ppe.density_source=full"], [], "dam"),
     ("ppe.amg_reuse_steps=3", ["ppe.preconditioner=none"], [], "dam"),
+    ("ppe.smoother=forward_backward", ["ppe.preconditioner=none"], [], "dam"),
     # no control: this small case's PCG takes 4-5 iterations throughout, so no ratio (>= 1) triggers a rebuild
     ("ppe.amg_rebuild_ratio=1.0", ["ppe.amg_reuse_steps=1"], None, "dam"),
     ("ppe.alpha_auto={height: 0.3, length: 0.2}", [], None, "dam"),  # the control is alpha: auto (test below)

@@ -46,16 +46,52 @@ def test_hybrid_vcycle_is_a_symmetric_positive_definite_preconditioner(system):
         assert mx @ x > 0.0
 
 
-def test_plain_gauss_seidel_levels_reproduce_pyamgs_cycle(monkeypatch):
-    """With one block per level the compiled V-cycle is pyamg's, to round-off."""
+@pytest.mark.parametrize("smoother", ["symmetric", "forward_backward"])
+def test_plain_gauss_seidel_levels_reproduce_pyamgs_cycle(smoother):
+    """With one block per level the compiled V-cycle is pyamg's with the same smoothers, to round-off."""
     A, _, _, _ = poisson_system(0.05)  # 361 unknowns: every level in one block
-    ml = build_hierarchy(A, "ruge_stuben")
+    ml = build_hierarchy(A, "ruge_stuben", smoother)
     cycle = multigrid.CompiledVCycle(ml)
     assert all(np.diff(cycle.lv_bnd) == 2)
+    assert cycle.symmetric == (smoother == "symmetric")
     r = np.random.default_rng(1).standard_normal(A.shape[0])
     ours = cycle.apply(A, r)
     theirs = ml.aspreconditioner(cycle="V") @ r
     assert np.abs(ours - theirs).max() <= 1e-12 * np.abs(theirs).max()
+
+
+def test_forward_backward_cycle_is_symmetric_positive_definite_and_solves_to_the_same_tolerance(system):
+    """A forward sweep before the coarse correction and a backward one after (the transpose of the
+    forward one, block for block) keep the hybrid V-cycle symmetric and positive, as CG needs, though
+    neither sweep is symmetric alone; CG with it meets the tolerance and gives the symmetric cycle's
+    solution to it, with half the sweeps per cycle and a few more iterations."""
+    A, b, _ = system
+    cycle = multigrid.CompiledVCycle(build_hierarchy(A, "ruge_stuben", "forward_backward"))
+    assert cycle.fine_bounds.size == multigrid.BLOCKS + 1 and not cycle.symmetric
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        x, y = rng.standard_normal((2, A.shape[0]))
+        mx, my = cycle.apply(A, x), cycle.apply(A, y)
+        assert abs(mx @ y - x @ my) <= 1e-12 * np.linalg.norm(mx) * np.linalg.norm(y)
+        assert mx @ x > 0.0
+    fb = solve_ppe(A, b, tol=1e-10, smoother="forward_backward")
+    sym = solve_ppe(A, b, tol=1e-10)
+    assert fb.converged and fb.residual <= 1e-9
+    assert np.abs(fb.p - sym.p).max() <= 1e-8 * np.abs(sym.p).max()
+    assert sym.iterations <= fb.iterations <= 2 * sym.iterations
+
+
+def test_a_cycle_with_other_smoothers_is_refused():
+    import pyamg as amg
+
+    A, _, _, _ = poisson_system(0.05)
+    ml = amg.ruge_stuben_solver(A, max_coarse=50, presmoother=("jacobi", {}), postsmoother=("jacobi", {}))
+    with pytest.raises(ValueError, match="not one Gauss-Seidel sweep"):
+        multigrid.CompiledVCycle(ml)
+    mixed = amg.ruge_stuben_solver(A, max_coarse=50, **multigrid.smoothers("forward_backward"))
+    mixed.levels[0].postsmoother = ml.levels[0].presmoother
+    with pytest.raises(ValueError, match="not one Gauss-Seidel sweep"):
+        multigrid.CompiledVCycle(mixed)
 
 
 def test_result_does_not_depend_on_the_thread_count(system):

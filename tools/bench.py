@@ -44,7 +44,7 @@ def measure(case_path, sets, end, sample_every=25):
             A, rhs = sim.stepper.last_system
             t0 = time.perf_counter()
             solve_ppe(A, rhs, None, tol=case.ppe.tol, max_iter=case.ppe.max_iter,
-                      preconditioner=case.ppe.preconditioner)
+                      preconditioner=case.ppe.preconditioner, smoother=case.ppe.smoother)
             fresh.append(time.perf_counter() - t0)
 
         sim = Simulation(case, out_dir=Path(tmp) / "run", progress=False)

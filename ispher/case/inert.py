@@ -66,7 +66,7 @@ def _expansion_unused(c: Case) -> str | None:
 
 def _no_multigrid(c: Case) -> str | None:
     if c.ppe.preconditioner == "none":
-        return "ppe.preconditioner = 'none' builds no hierarchy to reuse"
+        return "ppe.preconditioner = 'none' builds no multigrid hierarchy"
     return None
 
 
@@ -124,6 +124,7 @@ RULES: tuple[tuple[str, str, Callable[[Case], str | None]], ...] = (
     ("ppe", "density_source", _density_term_off),
     ("ppe", "density_expansion", _expansion_unused),
     ("ppe", "amg_reuse_steps", _no_multigrid),
+    ("ppe", "smoother", _no_multigrid),
     ("ppe", "amg_rebuild_ratio", _no_reuse),
     ("ppe", "alpha_auto", _alpha_given),
     ("free_surface", "clamp_passes", _not_ghost),

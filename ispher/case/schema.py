@@ -316,6 +316,13 @@ class PPE(_Model):
         "(with the current matrix on its finest level) in between; 1 = a fresh set-up every "
         "step. See docs/performance.md for its measured effect on time and on the probes.",
         ge=1, le=1000)
+    smoother: Literal["symmetric", "forward_backward"] = _field(
+        "symmetric", "Gauss-Seidel smoothing of the multigrid V-cycle. 'symmetric': pyamg's default, "
+        "a forward and a backward sweep before the coarse-grid correction and again after it. "
+        "'forward_backward': one forward sweep before and one backward sweep after (hypre's "
+        "default for CG): half the sweeps per cycle, still a symmetric preconditioner, a few "
+        "more iterations; the solution meets the same ppe.tol. See docs/performance.md for "
+        "its measured effect on time.")
     amg_rebuild_ratio: Real = _field(
         2.0, "A reused hierarchy is rebuilt early when a solve needs more than this many "
         "times the iterations of the solve after its set-up.", ge=1.0, le=100.0)

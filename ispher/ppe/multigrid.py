@@ -8,8 +8,10 @@ the D0 = 0.004 m dam break's 5900-unknown PPE: two extra fine-level residuals pe
 preconditioner call, and one interpreter round trip per level and sweep).
 
 The cycle is pyamg's V-cycle with its default smoother, one symmetric Gauss-Seidel
-sweep before and after the coarse-grid correction, and the pseudo-inverse on the
-coarsest level (Briggs, Henson & McCormick 2000, "A Multigrid Tutorial", ch. 3; Saad
+sweep before and after the coarse-grid correction (or, with ``ppe.smoother:
+forward_backward``, a forward sweep before and a backward one after: each sweep paired
+with its transpose, so the cycle stays symmetric at half the sweeps), and the
+pseudo-inverse on the coarsest level (Briggs, Henson & McCormick 2000, "A Multigrid Tutorial", ch. 3; Saad
 2003, "Iterative Methods for Sparse Linear Systems", alg. 9.1 for PCG). One departure
 makes the fine levels use both cores: Gauss-Seidel is run in ``BLOCKS`` contiguous row
 blocks at once, each block sweeping with its own latest values and the values of the
@@ -159,14 +161,31 @@ def _hybrid_sweep(indptr, marks, indices, data, x, x_old, b, bounds, forward):
 
 
 @jit
+def _gs_sweep(indptr, marks, indices, data, x, x_old, b, bounds, forward):
+    """One Gauss-Seidel sweep, forward or backward; hybrid over the blocks if more than one."""
+    if bounds.size == 2:  # one block: in place, no snapshot (every column is read from x)
+        _gs_split_rows(indptr, marks, indices, data, x, x, b, 0, bounds[1], forward)
+    else:
+        _hybrid_sweep(indptr, marks, indices, data, x, x_old, b, bounds, forward)
+
+
+@jit
 def _symmetric_gs(indptr, marks, indices, data, x, x_old, b, bounds):
     """pyamg's symmetric sweep (forward, then backward); hybrid over the blocks if more than one."""
-    if bounds.size == 2:  # one block: in place, no snapshot (every column is read from x)
-        _gs_split_rows(indptr, marks, indices, data, x, x, b, 0, bounds[1], True)
-        _gs_split_rows(indptr, marks, indices, data, x, x, b, 0, bounds[1], False)
+    _gs_sweep(indptr, marks, indices, data, x, x_old, b, bounds, True)
+    _gs_sweep(indptr, marks, indices, data, x, x_old, b, bounds, False)
+
+
+@jit
+def _smooth(indptr, marks, indices, data, x, x_old, b, bounds, symmetric, before):
+    """The V-cycle's smoothing on one level, ``before`` or after its coarse-grid correction: the
+    symmetric sweep both times (``symmetric``), or a forward sweep before and a backward one after.
+    The second pairs each sweep with its transpose, so the cycle stays symmetric with half the sweeps
+    (hypre's default for CG, forward on the way down and backward on the way up; Baker et al. 2011)."""
+    if symmetric:
+        _symmetric_gs(indptr, marks, indices, data, x, x_old, b, bounds)
     else:
-        _hybrid_sweep(indptr, marks, indices, data, x, x_old, b, bounds, True)
-        _hybrid_sweep(indptr, marks, indices, data, x, x_old, b, bounds, False)
+        _gs_sweep(indptr, marks, indices, data, x, x_old, b, bounds, before)
 
 
 @jit
@@ -185,8 +204,9 @@ def _vcycle(a_ptr, a_marks, a_ind, a_val,  # level 0: the current step's matrix,
             c_ptr, c_marks, c_ind, c_val, lv_ptr, lv_nz,  # coarse operators A_1..A_{L-1}, concatenated, split
             p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz,  # interpolations P_0..P_{L-2}
             r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz,  # restrictions R_0..R_{L-2}
-            pinv, b0, x0, xs, bs, rs, olds):
-    """``x0 = M b0``: one V-cycle from a zero initial guess (pyamg's ``aspreconditioner``)."""
+            pinv, b0, x0, xs, bs, rs, olds, symmetric):
+    """``x0 = M b0``: one V-cycle from a zero initial guess (pyamg's ``aspreconditioner``); ``symmetric``:
+    see :func:`_smooth`."""
     n_lv = lv_n.size
     if n_lv == 1:  # the matrix is its own coarsest level
         for i in range(b0.size):
@@ -205,7 +225,7 @@ def _vcycle(a_ptr, a_marks, a_ind, a_val,  # level 0: the current step's matrix,
         b = b0 if lvl == 0 else bs[v0:v0 + n]
         x[:] = 0.0
         r = rs[v0:v0 + n]
-        _symmetric_gs(ap, am, ai, av, x, olds[v0:v0 + n], b, bounds[lv_bnd[lvl]:lv_bnd[lvl + 1]])
+        _smooth(ap, am, ai, av, x, olds[v0:v0 + n], b, bounds[lv_bnd[lvl]:lv_bnd[lvl + 1]], symmetric, True)
         nc = lv_n[lvl + 1]
         c0 = lv_vec[lvl + 1]
         q0 = lv_r_ptr[lvl]
@@ -237,7 +257,7 @@ def _vcycle(a_ptr, a_marks, a_ind, a_val,  # level 0: the current step's matrix,
             _add_spmv(p_ptr[q0:q0 + n + 1], p_ind[lv_p_nz[lvl]:], p_val[lv_p_nz[lvl]:], xs[c0:c0 + nc], x)
         else:
             _add_spmv_serial(p_ptr[q0:q0 + n + 1], p_ind[lv_p_nz[lvl]:], p_val[lv_p_nz[lvl]:], xs[c0:c0 + nc], x)
-        _symmetric_gs(ap, am, ai, av, x, olds[v0:v0 + n], b, bounds[lv_bnd[lvl]:lv_bnd[lvl + 1]])
+        _smooth(ap, am, ai, av, x, olds[v0:v0 + n], b, bounds[lv_bnd[lvl]:lv_bnd[lvl + 1]], symmetric, False)
 
 
 @jit
@@ -251,7 +271,7 @@ def _dot(a, b):
 @jit
 def _pcg(a_ptr, a_marks, a_ind, a_val, b, x, tol, max_iter,
          lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_marks, c_ind, c_val, lv_ptr, lv_nz,
-         p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz, r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz, pinv):
+         p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz, r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz, pinv, symmetric):
     """Preconditioned CG on ``A x = b`` from ``x`` (overwritten); stops when the recurrence residual
     ``|r| <= tol |b|`` (as scipy's ``cg`` with ``rtol``). Returns ``(iterations, converged)``."""
     n = b.size
@@ -269,7 +289,7 @@ def _pcg(a_ptr, a_marks, a_ind, a_val, b, x, tol, max_iter,
         return 0, True
     _vcycle(a_ptr, a_marks, a_ind, a_val, lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_marks, c_ind, c_val, lv_ptr, lv_nz,
             p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz, r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz, pinv, r, z, xs, bs,
-            rs, olds)
+            rs, olds, symmetric)
     d = z.copy()
     rz = _dot(r, z)
     for it in range(1, max_iter + 1):
@@ -282,7 +302,7 @@ def _pcg(a_ptr, a_marks, a_ind, a_val, b, x, tol, max_iter,
             return it, True
         _vcycle(a_ptr, a_marks, a_ind, a_val, lv_n, lv_vec, lv_bnd, bounds, c_ptr, c_marks, c_ind, c_val, lv_ptr,
                 lv_nz, p_ptr, p_ind, p_val, lv_p_ptr, lv_p_nz, r_ptr, r_ind, r_val, lv_r_ptr, lv_r_nz, pinv, r,
-                z, xs, bs, rs, olds)
+                z, xs, bs, rs, olds, symmetric)
         rz_new = _dot(r, z)
         beta = rz_new / rz
         rz = rz_new
@@ -331,13 +351,13 @@ class CompiledVCycle:
 
     def __init__(self, ml):
         levels = ml.levels
-        for lv in levels[:-1]:
-            pre = getattr(lv, "presmoother", None)
-            func = getattr(pre, "func", None)
-            if func is None or func.__name__ != "gauss_seidel" or pre.keywords.get("sweep") != "symmetric" \
-                    or pre.keywords.get("iterations", 1) != 1:
-                raise ValueError(f"compiled V-cycle: the pyamg smoother {pre!r} is not one symmetric "
-                                 "Gauss-Seidel sweep")
+        sweeps = {_sweep_of(lv) for lv in levels[:-1]}
+        if len(sweeps) > 1 or not sweeps <= {SYMMETRIC, FORWARD_BACKWARD}:
+            raise ValueError(f"compiled V-cycle: the pyamg smoothers {sorted(map(str, sweeps))} are not one "
+                             "Gauss-Seidel sweep each, symmetric before and after, or forward before and "
+                             "backward after")
+        #: the smoothing of ``_smooth``: the symmetric sweep before and after (pyamg's default), or not
+        self.symmetric = sweeps != {FORWARD_BACKWARD}
         n = np.array([lv.A.shape[0] for lv in levels], np.int64)
         self.lv_n = n
         self.lv_vec = np.concatenate([[0], np.cumsum(n[:-1])]).astype(np.int64)
@@ -363,7 +383,7 @@ class CompiledVCycle:
         z = np.zeros(r.size)
         _vcycle(*split_csr(A, self.fine_bounds), self.lv_n, self.lv_vec, self.lv_bnd, self.bounds, *self.coarse_a,
                 *self.interp, *self.restrict, self.pinv, np.ascontiguousarray(r, dtype=np.float64), z,
-                np.zeros(work), np.zeros(work), np.zeros(work), np.zeros(work))
+                np.zeros(work), np.zeros(work), np.zeros(work), np.zeros(work), self.symmetric)
         return z
 
     def solve(self, A, b, x0, tol, max_iter):
@@ -373,8 +393,31 @@ class CompiledVCycle:
         fine = split_csr(A, self.fine_bounds)
         it, ok = _pcg(*fine, np.ascontiguousarray(b, dtype=np.float64), x, float(tol), int(max_iter),
                   self.lv_n, self.lv_vec, self.lv_bnd, self.bounds, *self.coarse_a, *self.interp, *self.restrict,
-                  self.pinv)
+                  self.pinv, self.symmetric)
         return x, int(it), bool(ok)
+
+
+#: the two smoothings the compiled cycle runs, as (pre-smoothing sweep, post-smoothing sweep) of pyamg's
+#: ``gauss_seidel``: pyamg's default, and the one :func:`smoothers` gives for ``ppe.smoother: forward_backward``
+SYMMETRIC = ("symmetric", "symmetric")
+FORWARD_BACKWARD = ("forward", "backward")
+
+
+def smoothers(smoother: str) -> dict:
+    """pyamg's ``presmoother`` / ``postsmoother`` arguments for the case key ``ppe.smoother``."""
+    pre, post = {"symmetric": SYMMETRIC, "forward_backward": FORWARD_BACKWARD}[smoother]
+    return {"presmoother": ("gauss_seidel", {"sweep": pre}), "postsmoother": ("gauss_seidel", {"sweep": post})}
+
+
+def _sweep_of(level):
+    """``(pre, post)`` sweep of a pyamg level's smoothers, or a description of what else they are."""
+    found = []
+    for smoother in (getattr(level, "presmoother", None), getattr(level, "postsmoother", None)):
+        func = getattr(smoother, "func", None)
+        if func is None or func.__name__ != "gauss_seidel" or smoother.keywords.get("iterations", 1) != 1:
+            return f"{smoother!r}"
+        found.append(smoother.keywords.get("sweep", "forward"))
+    return tuple(found)
 
 
 def _empty():

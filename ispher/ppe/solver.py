@@ -20,7 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from .multigrid import CompiledVCycle
+from .multigrid import CompiledVCycle, smoothers
 
 #: run CG and the V-cycle compiled (ispher.ppe.multigrid) rather than pyamg's cycle under scipy's cg
 COMPILED_CYCLE = True
@@ -40,16 +40,17 @@ class PPEResult:
     solve_s: float
 
 
-def build_hierarchy(A, kind: str):
-    """A pyamg multigrid hierarchy for ``A`` (None for ``kind == "none"``)."""
+def build_hierarchy(A, kind: str, smoother: str = "symmetric"):
+    """A pyamg multigrid hierarchy for ``A`` (None for ``kind == "none"``) whose V-cycle smooths by
+    ``smoother`` (the case key ``ppe.smoother``: see :func:`ispher.ppe.multigrid.smoothers`)."""
     if kind == "none":
         return None
     import pyamg
 
     if kind == "ruge_stuben":
-        return pyamg.ruge_stuben_solver(A, max_coarse=50)
+        return pyamg.ruge_stuben_solver(A, max_coarse=50, **smoothers(smoother))
     if kind == "smoothed_aggregation":
-        return pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=50)
+        return pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=50, **smoothers(smoother))
     raise ValueError(f"unknown preconditioner {kind!r}")
 
 
@@ -84,12 +85,12 @@ def pcg(A, b, x0, M, tol, max_iter):
 
 
 def solve_ppe(A: sp.csr_matrix, b: np.ndarray, x0: np.ndarray | None = None, *, tol: float = 1e-8,
-              max_iter: int = 500, preconditioner: str = "ruge_stuben") -> PPEResult:
+              max_iter: int = 500, preconditioner: str = "ruge_stuben", smoother: str = "symmetric") -> PPEResult:
     """Solve ``A p = b`` by CG preconditioned with a fresh hierarchy, warm-started from ``x0``."""
     if A.shape[0] == 0 or not np.any(b):
         return PPEResult(np.zeros(A.shape[0]), 0, 0.0, True, 0.0, 0.0)
     t0 = time.perf_counter()
-    ml = build_hierarchy(A, preconditioner)
+    ml = build_hierarchy(A, preconditioner, smoother)
     M = Preconditioner(ml) if ml is not None else None
     t1 = time.perf_counter()
     p, iters, residual, converged = pcg(A, b, x0, M, tol, max_iter)
@@ -110,10 +111,11 @@ class PPESolver:
     """
 
     def __init__(self, *, tol: float, max_iter: int, preconditioner: str, reuse_steps: int = 1,
-                 rebuild_ratio: float = 2.0):
+                 rebuild_ratio: float = 2.0, smoother: str = "symmetric"):
         self.tol = tol
         self.max_iter = max_iter
         self.preconditioner = preconditioner
+        self.smoother = smoother
         self.reuse_steps = int(reuse_steps)
         self.rebuild_ratio = float(rebuild_ratio)
         self._ml = None
@@ -133,7 +135,8 @@ class PPESolver:
 
     def __call__(self, A, b, x0=None, *, same_step: bool = False) -> PPEResult:
         if self.preconditioner == "none" or self.reuse_steps <= 1:
-            return solve_ppe(A, b, x0, tol=self.tol, max_iter=self.max_iter, preconditioner=self.preconditioner)
+            return solve_ppe(A, b, x0, tol=self.tol, max_iter=self.max_iter, preconditioner=self.preconditioner,
+                             smoother=self.smoother)
         if A.shape[0] == 0 or not np.any(b):
             return PPEResult(np.zeros(A.shape[0]), 0, 0.0, True, 0.0, 0.0)
         if not same_step:
@@ -169,7 +172,7 @@ class PPESolver:
         # built, so that the set-up never holds two (measured: 2.24 -> 2.01 kB per particle at the peak,
         # D0 = 0.002 m dam break, tools/scaling.py)
         self._ml = self._M = self._A_setup = None
-        self._ml = build_hierarchy(A, self.preconditioner)
+        self._ml = build_hierarchy(A, self.preconditioner, self.smoother)
         self._M = Preconditioner(self._ml)
         self._A_setup = A  # kept for checkpoints: the hierarchy is rebuilt from it on resume
         self._age = 0
