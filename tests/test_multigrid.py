@@ -19,12 +19,13 @@ def system():
     return A, b, exact
 
 
+@pytest.mark.parametrize("smoother", ["symmetric", "forward_backward"])
 @pytest.mark.parametrize("kind", ["ruge_stuben", "smoothed_aggregation"])
-def test_compiled_cycle_solves_the_ppe_like_pyamg(system, kind, monkeypatch):
+def test_compiled_cycle_solves_the_ppe_like_pyamg(system, kind, smoother, monkeypatch):
     A, b, exact = system
-    compiled = solve_ppe(A, b, tol=1e-10, preconditioner=kind)
+    compiled = solve_ppe(A, b, tol=1e-10, preconditioner=kind, smoother=smoother)
     monkeypatch.setattr(solver, "COMPILED_CYCLE", False)
-    reference = solve_ppe(A, b, tol=1e-10, preconditioner=kind)
+    reference = solve_ppe(A, b, tol=1e-10, preconditioner=kind, smoother=smoother)
     assert compiled.converged and compiled.residual <= 1e-9
     # the same solution to the tolerance, and (hybrid sweep or not) about the same iterations
     assert np.abs(compiled.p - reference.p).max() <= 1e-8 * np.abs(reference.p).max()
@@ -38,7 +39,12 @@ def test_hybrid_vcycle_is_a_symmetric_positive_definite_preconditioner(system):
     A, _, _ = system
     cycle = multigrid.CompiledVCycle(build_hierarchy(A, "ruge_stuben"))
     assert cycle.fine_bounds.size == multigrid.BLOCKS + 1
-    rng = np.random.default_rng(3)
+    _assert_symmetric_positive(cycle, A, seed=3)
+
+
+def _assert_symmetric_positive(cycle, A, seed):
+    """``<M x, y> = <x, M y>`` and ``<M x, x> > 0`` for random vectors."""
+    rng = np.random.default_rng(seed)
     for _ in range(3):
         x, y = rng.standard_normal((2, A.shape[0]))
         mx, my = cycle.apply(A, x), cycle.apply(A, y)
@@ -68,12 +74,7 @@ def test_forward_backward_cycle_is_symmetric_positive_definite_and_solves_to_the
     A, b, _ = system
     cycle = multigrid.CompiledVCycle(build_hierarchy(A, "ruge_stuben", "forward_backward"))
     assert cycle.fine_bounds.size == multigrid.BLOCKS + 1 and not cycle.symmetric
-    rng = np.random.default_rng(4)
-    for _ in range(3):
-        x, y = rng.standard_normal((2, A.shape[0]))
-        mx, my = cycle.apply(A, x), cycle.apply(A, y)
-        assert abs(mx @ y - x @ my) <= 1e-12 * np.linalg.norm(mx) * np.linalg.norm(y)
-        assert mx @ x > 0.0
+    _assert_symmetric_positive(cycle, A, seed=4)
     fb = solve_ppe(A, b, tol=1e-10, smoother="forward_backward")
     sym = solve_ppe(A, b, tol=1e-10)
     assert fb.converged and fb.residual <= 1e-9
