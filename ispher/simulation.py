@@ -118,7 +118,9 @@ class Simulation:
         self.dt_max = (self.cfl * d0 / math.sqrt(g * self.scene.fluid_height)
                        if case.time.dt_max == "auto" else float(case.time.dt_max))
         self.dt = 0.1 * self.dt_max if case.time.dt_initial == "auto" else float(case.time.dt_initial)
-        self.dt_viscous = 0.1 * d0 * d0 / case.fluid.viscosity if case.fluid.viscosity > 0 else math.inf
+        #: the laminar viscosity the step applies (none with physics.viscosity: none, so no limit from it)
+        self.nu = case.fluid.viscosity if case.physics.viscosity == "laminar" else 0.0
+        self.dt_viscous = 0.1 * d0 * d0 / self.nu if self.nu > 0 else math.inf
         self.t = 0.0
         self.n_steps = 0
         self.probe_names = [p.name for p in case.probes]
@@ -397,11 +399,12 @@ class Simulation:
         """The 0.9 / 1.1 rule of thesis eq. 3.20 against the Courant and viscous limits.
 
         The viscous limit is ``0.1 D0^2 / (nu + nu_T)``, ``nu_T`` the largest SPS eddy viscosity
-        of the last step (0 without turbulence), as PHYSICS.md asks.
+        of the last step (0 without turbulence), as PHYSICS.md asks; ``nu`` is 0 with
+        ``physics.viscosity: none``.
         """
         d0 = self.case.particles.spacing
         nu_t = getattr(self.stepper, "nu_t_max", 0.0)
-        viscous = self.dt_viscous if nu_t <= 0.0 else 0.1 * d0 * d0 / (self.case.fluid.viscosity + nu_t)
+        viscous = self.dt_viscous if nu_t <= 0.0 else 0.1 * d0 * d0 / (self.nu + nu_t)
         limit = min(self.cfl * d0 / v_max if v_max > 0 else math.inf, viscous)
         nxt = 0.9 * dt if dt > limit else 1.1 * dt
         return min(nxt, self.dt_max)

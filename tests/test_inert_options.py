@@ -7,10 +7,13 @@ can fail: a rule that claimed too much would be caught there.
 """
 import functools
 import hashlib
+from pathlib import Path
 
 import pytest
 
 from conftest import tank_case
+
+ROOT = Path(__file__).resolve().parents[1]
 
 D0 = 0.02
 #: a dam break (a 0.2 x 0.3 m column) with a 2 x 2 droplet above it (spray), and water at rest (0.6 x 0.3 m)
@@ -72,6 +75,8 @@ RULES = [
     ("shifting.velocity_near_surface=off", ["shifting.velocity=0"], [], "dam"),
     ("shifting.kernel_h=1.2", ["shifting.constant=0", "shifting.at_rest=0", "shifting.velocity=0"], [], "dam"),
     ("boundaries.no_slip=false", ["physics.viscosity=none"], [], "dam"),
+    # the viscous time-step limit 0.1 D0^2 / nu (4e-4 s here, under the Courant step) reads it too
+    ("fluid.viscosity=0.25", ["physics.viscosity=none"], [], "dam"),
 ]
 
 
@@ -94,6 +99,17 @@ def test_alpha_auto_is_read_only_with_alpha_auto():
     assert case.ppe.alpha == 0.05
     assert _inert_keys(["ppe.alpha=auto", auto]) == []
     assert _case(["ppe.alpha=auto", auto]).ppe.alpha != 0.05
+
+
+def test_the_viscosity_of_a_porous_case_is_read_without_the_laminar_term():
+    """The Darcy drag (nu / K_p) of a porous zone reads fluid.viscosity with physics.viscosity: none."""
+    from ispher.case import load_case
+    from ispher.case.inert import inert_options
+
+    sets = ["physics.viscosity=none", "fluid.viscosity=2e-6"]
+    porous = load_case(ROOT / "cases" / "porous_bed.yaml", overrides=sets)
+    assert "fluid.viscosity" not in [item.key for item in inert_options(porous)]
+    assert "fluid.viscosity" in _inert_keys(sets)
 
 
 def test_a_resolved_case_read_back_gives_the_same_warnings(tmp_path):

@@ -106,6 +106,13 @@ def _all_shifts_off(c: Case) -> str | None:
     return None
 
 
+def _no_laminar_term(c: Case) -> str | None:
+    if c.physics.viscosity == "none" and c.porous is None:  # the Darcy drag of a porous zone reads it too
+        return "physics.viscosity = 'none' applies no laminar viscosity (nor its time-step limit), and no " \
+               "porous zone's drag reads it"
+    return None
+
+
 def _inviscid(c: Case) -> str | None:
     if c.physics.viscosity == "none" or c.fluid.viscosity == 0.0:
         return "there is no laminar viscosity (physics.viscosity = 'none' or fluid.viscosity = 0), the only " \
@@ -138,6 +145,7 @@ RULES: tuple[tuple[str, str, Callable[[Case], str | None]], ...] = (
     ("shifting", "velocity_near_surface", _velocity_shift_off),
     ("shifting", "kernel_h", _all_shifts_off),
     ("boundaries", "no_slip", _inviscid),
+    ("fluid", "viscosity", _no_laminar_term),
 )
 
 
