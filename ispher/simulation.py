@@ -119,7 +119,7 @@ class Simulation:
                        if case.time.dt_max == "auto" else float(case.time.dt_max))
         self.dt = 0.1 * self.dt_max if case.time.dt_initial == "auto" else float(case.time.dt_initial)
         #: the laminar viscosity the step applies (none with physics.viscosity: none, so no limit from it)
-        self.nu = case.fluid.viscosity if case.physics.viscosity == "laminar" else 0.0
+        self.nu = self.stepper.nu if self.stepper.viscous else 0.0
         self.dt_viscous = 0.1 * d0 * d0 / self.nu if self.nu > 0 else math.inf
         self.t = 0.0
         self.n_steps = 0
