@@ -20,7 +20,10 @@ geometry:
   fluid_blocks:
     - {name: reservoir, origin: [0.0, 0.0], size: [0.295, 0.355]}
     - {name: downstream, origin: [0.295, 0.0], size: [0.595, 0.025]}
+# Storage porosity on (not in the thesis; docs/porous.md "Storage porosity"): the water front crosses a
+# dry block, and a particle there must stand for its volume of pores, not of rock and pores.
 porous:
+  storage: true
   zones:
     - {name: rock, polygon: [[0.30, 0.0], [0.59, 0.0], [0.59, 0.58], [0.30, 0.58]], porosity: 0.49, d50: 0.0159}
 ppe:

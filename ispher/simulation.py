@@ -213,7 +213,7 @@ class Simulation:
         P, st = self.particles, self.stepper
         nc = P.n_centre
         offsets, indices = st._list_for(P.x)
-        rho, div, _ = density_divergence_and_wall_side(P.x, P.u, P.mass, P.n_fluid, nc, offsets, indices, st.h,
+        rho, div, _ = density_divergence_and_wall_side(P.x, P.u, st.mixture_mass(P.x), P.n_fluid, nc, offsets, indices, st.h,
                                                        st.norm, P.wall_of, P.wall_normal, st.wall_normal2)
         density_error = np.zeros(P.n)
         divergence = np.zeros(P.n)

@@ -287,6 +287,8 @@ class ISPHStep:
         self.waves = runtime_waves(case, particles, scene)
         # porous zones (issue 5, thesis chapter 6): porosity, implicit drag, interface zone; None without
         self.porous = runtime_porous(case, scene)
+        if self.porous is not None and self.porous.storage:
+            self.volume0 = self.mixture_mass(particles.x) / self.rho0  # medium volumes (porous.storage)
 
     # -- neighbour list ---------------------------------------------------
     def _list_for(self, x):
@@ -360,8 +362,16 @@ class ISPHStep:
         else:
             coef = jump = None
             acc = np.broadcast_to(self.g, (nf, 2)).copy()
+        # storage porosity (porous.storage): particles move at the pore velocity u / n, and one in a zone
+        # stands for the medium volume m / (n rho0) ("mixture mass" m / n in every kernel sum)
+        storage = porous is not None and porous.storage
+        mass, pore = P.mass, None
+        if storage:
+            porosity_now = porous.storage_porosity(x, nf, nc)
+            pore = (1.0 / porosity_now[:nf])[:, None]  # u -> the particles' (pore) velocity
+            mass = self.mixture_mass(porosity=porosity_now)
         if self.viscous:
-            acc += ops.laminar_viscosity(x, u, P.rho, P.mass, nf, nc, offsets, indices, h, norm,
+            acc += ops.laminar_viscosity(x, u, P.rho, mass, nf, nc, offsets, indices, h, norm,
                                          self.nu, self.eta2, self.no_slip)
         if self.turbulence:
             sps = self.turbulence
@@ -378,7 +388,11 @@ class ISPHStep:
         if porous is not None:  # Darcy-Forchheimer drag, implicit: u* = (u + dt a) / (1 + dt D)
             u_star[:nf] /= (1.0 + dt * drag)[:, None]
         x_star = x.copy()
-        x_star[:nf] += u_star[:nf] * dt
+        x_star[:nf] += (u_star[:nf] if pore is None else u_star[:nf] * pore) * dt
+        if storage:  # the kernel sums at r* see each particle's medium volume there
+            porosity_star = porous.storage_porosity(x_star, nf, nc)
+            mass = self.mixture_mass(porosity=porosity_star)
+            self.volume0[:nc] = mass[:nc] / rho0  # the reference volumes of this step's operators
         t0 = self.timer.add("operators", t0)
 
         # 2. intermediate density, divergences and free surface at r*
@@ -390,16 +404,18 @@ class ISPHStep:
             # the density term's hydrostatic balance (below) needs rho at r^t + u dt, without and with
             # this step's free fall g dt^2: the same pass as rho*
             x_now = x.copy()
-            x_now[:nf] += u[:nf] * dt
+            x_now[:nf] += (u[:nf] if pore is None else u[:nf] * pore) * dt
             x_fall = x_now.copy()
-            x_fall[:nf] += g_share * dt * dt
-            rho_star, rho_now, rho_fall = ops.summation_density_triple(x_star, x_now, x_fall, P.mass, nc, offsets,
+            x_fall[:nf] += (g_share if pore is None else g_share * pore) * dt * dt
+            rho_star, rho_now, rho_fall = ops.summation_density_triple(x_star, x_now, x_fall, mass, nc, offsets,
                                                                        indices, h, norm)
             fall = (rho_now - rho_fall) / (rho0 * dt * dt)
+            if storage:
+                fall *= porosity_star  # as s_rho below
         else:
-            rho_star = ops.summation_density(x_star, P.mass, nc, offsets, indices, h, norm)
+            rho_star = ops.summation_density(x_star, mass, nc, offsets, indices, h, norm)
         volume = self.volume0.copy()
-        volume[:nf] = P.mass[:nf] / rho_star[:nf]
+        volume[:nf] = mass[:nf] / rho_star[:nf]
         skip = self._dry_boundary(x_star, offsets, indices)
         # the velocity divergence over the wet neighbours, in the surface model's pass; with gravity's
         # share of u* (for the hydrostatic balance, below) as its second field; and the position
@@ -409,10 +425,11 @@ class ISPHStep:
             u_g = np.zeros((n, 2))
             u_g[:nf] = g_share
         support, grad_support, count, div_u, div_g, div_r = ops.wet_support_and_divergence(
-            x_star, u_star, u_g, rho_star, P.mass, self.volume0, volume, skip, nc, offsets, indices, h, norm)
+            x_star, u_star, u_g, rho_star, mass, self.volume0, volume, skip, nc, offsets, indices, h, norm)
         surface = rho_star < self.beta * rho0
         surface[:nf] |= div_r[:nf] < self.div_r_min
-        sf = self._surface_model(x_star, offsets, indices, surface, skip, support, grad_support, count)
+        sf = self._surface_model(x_star, offsets, indices, surface, skip, support, grad_support, count,
+                                 porosity_star[:nf] if storage else None)
         if coef is not None:
             sf["extra_diag"] *= coef  # the ghost terms of row a belong to div(c grad P): c_a
         t0 = self.timer.add("operators", t0)
@@ -425,6 +442,10 @@ class ISPHStep:
         active, system = self._assemble(x_star, dirichlet, sf, offsets, indices, coef, p_hyd)
         s_div = div_u / dt
         s_rho = (rho0 - rho_star) / (rho0 * dt * dt)
+        if storage:
+            # the correction moves a particle by -c grad P dt^2 / (n rho): rho* recovers rho0 when
+            # div(c grad P) / rho = n (rho0 - rho*) / (rho0 dt^2) (docs/porous.md "Storage porosity")
+            s_rho *= porosity_star
         if self.well_balanced:
             # gravity's share of each source term replaced by the discrete hydrostatic balance
             bal_div, hyd, off = self._balance(system[4], div_g, sf)
@@ -483,7 +504,7 @@ class ISPHStep:
         self._dummy_pressure(p_new, x)
 
         # 4. correction at r*, 5. move
-        grad = self._gradient(x_star, p_new, offsets, indices, sf, jump)
+        grad = self._gradient(x_star, p_new, offsets, indices, sf, jump, mass)
         u_new = u_star
         if porous is not None:
             grad *= coef[:nf, None]  # -(n / rho) grad P with the implicit drag: c = n / (1 + dt D)
@@ -491,7 +512,8 @@ class ISPHStep:
         if self.waves is not None:
             self.waves.after_correction(x_star, u_new, dt)  # absorbing zones
         x_new = x.copy()
-        x_new[:nf] += 0.5 * (u[:nf] + u_new[:nf]) * dt
+        u_move = 0.5 * (u[:nf] + u_new[:nf])
+        x_new[:nf] += (u_move if pore is None else u_move * pore) * dt
         t0 = self.timer.add("operators", t0)
 
         escaped = self.guard.check_state(x=x_new[:nf], u=u_new[:nf], p=p_new, ids=P.id[:nf], dt=dt,
@@ -517,7 +539,9 @@ class ISPHStep:
 
         # after-correction diagnostics at r^{t+1} (thesis eq. 4.2, 5.2, 5.3)
         t0 = time.perf_counter()
-        rho_new, div_new, side = ops.density_divergence_and_wall_side(x_new, u_new, P.mass, nf, nc, offsets, indices, h,
+        if storage:
+            mass = self.mixture_mass(x_new)
+        rho_new, div_new, side = ops.density_divergence_and_wall_side(x_new, u_new, mass, nf, nc, offsets, indices, h,
                                                                       norm, P.wall_of, P.wall_normal,
                                                                       self.wall_normal2)
         inner = ~surface[:nf]
@@ -541,6 +565,8 @@ class ISPHStep:
         P.kind[escaped] = REMOVED
         self.wall_contacts += n_contact
         speed2 = np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])
+        if storage:  # the Courant number of the particles' own (pore) speed
+            speed2 *= pore[:, 0] ** 2
         v_max = float(np.sqrt(np.max(speed2))) if nf else 0.0
         v_courant = v_max
         spray = sf["spray"][:nf]
@@ -592,10 +618,12 @@ class ISPHStep:
             skip[nc:] = dry[P.wall_of[nc - nf:] - nf]
         return skip
 
-    def _surface_model(self, x, offsets, indices, surface, skip, S, gs, count):
+    def _surface_model(self, x, offsets, indices, surface, skip, S, gs, count, storage=None):
         """Dirichlet rows, ghost terms and surface normals at ``x``, given the dry boundary particles
         ``skip`` (:meth:`_dry_boundary`) and the support present around each centre (``S``, ``gs`` =
         grad S and the neighbour ``count``: :func:`~ispher.engine.operators.wet_support_and_divergence`).
+        ``storage``: the fluid particles' porosity of storage (``porous.storage``), whose pore water has
+        n times a full support's neighbours (the spray test expects that many).
 
         Ghost model: a centre with Shepard sum ``S < 1`` near a flagged surface is taken to
         sit at the distance ``d`` inside a flat surface with that ``S`` (table
@@ -612,7 +640,7 @@ class ISPHStep:
         h = self.h
         spray = np.zeros(nc, np.bool_)
         if self.spray_neighbours > 0:
-            spray[:nf] = count[:nf] < self.spray_neighbours
+            spray[:nf] = count[:nf] < (self.spray_neighbours if storage is None else self.spray_neighbours * storage)
             surface |= spray  # in place: the step's surface flags
         near = ops.near_flagged(x, surface, nf, nc, offsets, indices, 2.0 * h)
         if self.surface_model == "dirichlet":
@@ -672,16 +700,30 @@ class ISPHStep:
         hyd[off] = 0.0
         return bal, hyd, off
 
-    def _gradient(self, x, p, offsets, indices, sf, jump=None):
+    def _gradient(self, x, p, offsets, indices, sf, jump=None, mass=None):
         """``grad P / rho0`` of the fluid particles (``p`` with the dummy pressures set; ``jump``:
         ``(medium, rel, K)`` of :meth:`~ispher.porous.media.PorousMedia.pressure_jump`, the kink of P
-        at a porous interface, or None)."""
+        at a porous interface, or None; ``mass``: the masses of the kernel sums, default the particles')."""
         nf, h, norm, rho0 = self.P.n_fluid, self.h, self.norm, self.rho0
         if self.gradient_form == "renormalised":
             return ops.renormalised_pressure_gradient(x, p, self.volume0, sf["skip"], rho0, nf, offsets, indices,
                                                       h, norm, sf["t_ghost"], sf["r_ghost"],
                                                       *(NO_JUMP if jump is None else jump))
-        return ops.symmetric_pressure_gradient(x, p, self.P.mass, rho0, nf, offsets, indices, h, norm)
+        return ops.symmetric_pressure_gradient(x, p, self.P.mass if mass is None else mass, rho0, nf, offsets, indices,
+                                               h, norm)
+
+    def mixture_mass(self, x=None, porosity=None):
+        """The masses of the kernel sums: the particles', or with storage porosity (``porous.storage``)
+        ``m / n``, ``n`` the porosity of where each centre is (``porosity``, or found at ``x``): a particle
+        in a zone then stands for the medium volume ``m / (n rho0)``."""
+        P = self.P
+        if self.porous is None or not self.porous.storage:
+            return P.mass
+        if porosity is None:
+            porosity = self.porous.storage_porosity(x, P.n_fluid, P.n_centre)
+        mass = P.mass.copy()
+        mass[:P.n_centre] /= porosity
+        return mass
 
     def _dummy_pressure(self, p, x):
         """Dummy pressures from their wall particle's (plus the hydrostatic offset by default)."""

@@ -423,3 +423,69 @@ def test_solitary_attenuation_long_wave_limit_is_packwood_peregrine():
     np.testing.assert_allclose(solitary_attenuation(x, long_wave=True, **kw), formula, rtol=1e-5)
     finite = solitary_attenuation(x, **kw)
     assert np.all(finite > formula) and finite[-1] == pytest.approx(0.789, abs=0.002)
+
+
+def test_storage_ramp_goes_from_clear_water_to_the_zone_across_the_interface():
+    """The porosity of storage (porous.storage) is 1 in clear water, the zone's inside it, and linear
+    across the interface zone (2 D0 each side of a fluid-facing edge); not ramped along a wall."""
+    from ispher.porous.zones import interface_segments, ramped_porosity
+
+    poly = np.array([[0.0, 0.0], [0.4, 0.0], [0.4, 0.2], [0.0, 0.2]])
+    tank = [np.array([[0.0, 1.0], [0.0, 0.0], [0.4, 0.0], [0.4, 1.0]])]
+    seg = interface_segments(poly, tank, 0.02)
+    y = np.array([0.3, 0.24, 0.22, 0.2, 0.18, 0.16, 0.1, 0.01])
+    n = ramped_porosity(np.column_stack([np.full_like(y, 0.2), y]), (poly,), (seg,), np.array([0.4]), 0.04)
+    assert n == pytest.approx([1.0, 1.0, 0.85, 0.7, 0.55, 0.4, 0.4, 0.4])
+    # next to the floor (on the wall line) nothing ramps
+    assert ramped_porosity(np.array([[0.2, 0.001]]), (poly,), (seg,), np.array([0.4]), 0.04) == pytest.approx(0.4)
+
+
+def filling_layer(storage, end=1.5, porosity=0.7):
+    """A 0.1 m layer of water released over a dry porous layer 0.1 m thick (d50 = 2 cm) in a 0.4 m
+    tank, D0 = 0.01 m; gauges at x = 0.1, 0.2, 0.3 m."""
+    por = {"zones": [{"name": "layer", "polygon": [[0, 0], [0.4, 0], [0.4, 0.1], [0, 0.1]],
+                      "porosity": porosity, "d50": 0.02}], "storage": storage}
+    d = tank_case(d0=0.01, alpha=0.05, end=end, porous=por,
+                  probes=[{"name": f"g{k}", "type": "gauge", "x": 0.1 * k} for k in (1, 2, 3)])
+    d["geometry"]["fluid_blocks"] = [{"origin": [0.0, 0.1], "size": [0.4, 0.1]}]
+    d["geometry"]["tank"]["height"] = 0.4
+    return case_from_dict(d, source="<filling layer>")
+
+
+@pytest.mark.parametrize("storage, level", [(True, 0.1 + 0.1 * (1 - 0.5)), (False, 0.1)])
+def test_water_entering_a_dry_layer_fills_its_pores_with_storage_porosity(storage, level):
+    """Volume of water: 0.1 m of water over a dry layer of porosity 0.5, 0.1 m thick, settles with
+    its surface at 0.1 + 0.1 (1 - n) = 0.15 m. With storage porosity (porous.storage) the gauges read
+    0.1473 m from 1.2 to 1.5 s (measured; 0.1285, 0.1375, 0.1573 m against 0.13, 0.14, 0.16 m at
+    n = 0.7, 0.6, 0.4): within 4 mm (0.4 D0) asserted. The thesis's apparent-velocity formulation fills
+    the whole volume instead of the pores and settles at the layer's top, 0.100 m, 50 mm lower."""
+    from ispher.simulation import Simulation
+
+    sim = Simulation(filling_layer(storage, porosity=0.5), progress=False)
+    rows = []
+    res = sim.run(on_step=[lambda s, _r: rows.append((s.t, *s.probe_values())) if s.t > 1.2 else None])
+    assert res.status == "ok", res.reason
+    rows = np.asarray(rows)
+    assert abs(rows[:, 1:].mean() - level) < 0.004, rows[:, 1:].mean()
+    P = sim.particles
+    assert sim.stepper.wall_crossings == 0 and np.linalg.norm(P.u[:P.n_fluid], axis=1).max() < 0.3
+
+
+def test_storage_porosity_keeps_a_saturated_bed_at_rest_hydrostatic():
+    """Storage porosity (porous.storage) at rest: particles in the bed carry n times the clear-water
+    mass (their pore water), the bed stays saturated and P = rho g (H - y) through it (1 s, D0 = 0.02 m)."""
+    from ispher.simulation import Simulation
+
+    por = _porous()
+    por["storage"] = True
+    case = case_from_dict(tank_case(d0=0.02, alpha=0.05, end=1.0, porous=por), source="<t>")
+    sim = Simulation(case, progress=False)
+    P = sim.particles
+    y0 = P.x[:P.n_fluid, 1]
+    assert P.mass[:P.n_fluid][y0 < 0.15].max() == pytest.approx(0.39 * P.mass[:P.n_fluid][y0 > 0.25].max())
+    res = sim.run()
+    assert res.status == "ok", res.reason
+    y, p = P.x[:P.n_fluid, 1], P.p[:P.n_fluid]
+    inner = (y > 0.05) & (y < 0.33)
+    assert p[inner].mean() / (1000.0 * G * (0.4 - y[inner])).mean() == pytest.approx(1.0, abs=0.02)
+    assert np.linalg.norm(P.u[:P.n_fluid], axis=1).max() < 0.01 * np.sqrt(G * 0.4)

@@ -817,6 +817,13 @@ class Porous(_Model):
 
     zones: tuple[PorousZone, ...] = _field(..., "The porous zones (they must not overlap).", min_length=1)
     interface: PorousInterface = _field(default_factory=PorousInterface, doc=PorousInterface.__doc__ or "")
+    storage: bool = _field(
+        False, "Storage porosity (a departure from the thesis, docs/porous.md \"Storage porosity\"): a "
+        "particle in a zone holds only pore water, so it stands for the volume m / (n rho0) of medium, "
+        "moves at the pore velocity u / n and the density source is scaled by n; water entering a dry "
+        "zone then fills the pores, not the whole volume. Particles that start in a zone carry n times "
+        "the clear-water mass. Off (the thesis): a particle stands for its own volume of medium and "
+        "moves at the apparent velocity u, exact where the medium stays saturated.")
 
     @model_validator(mode="after")
     def _no_overlap(self) -> "Porous":

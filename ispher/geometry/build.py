@@ -43,6 +43,7 @@ class Scene:
     domain_lo: np.ndarray
     domain_hi: np.ndarray
     fluid_height: float  # tallest fluid block (clear water with porous zones), m: scale of sqrt(g H)
+    storage: object = None  # the porosity of storage (porous.storage: ispher.porous.zones.StorageRamp) or None
 
 
 def probe_weights(tree, point, radius, d0, normals=None, dw=0.0):
@@ -128,6 +129,11 @@ def build(case) -> tuple[Particles, Scene]:
     m_fluid = rho0 / lattice_kernel_sum(d0, h, norm)
     m_bound = rho0 / lattice_kernel_sum(dw, h, norm)
     mass = np.concatenate([np.full(nf, m_fluid), np.full(nw + nd, m_bound)])
+    from ..porous.zones import storage_ramp
+
+    storage = storage_ramp(case.porous, [pts for _, pts in polylines], d0)
+    if storage is not None:  # storage porosity: a particle that starts in a zone holds its medium's pore water
+        mass[:nf] *= storage(xf)
     kind = np.concatenate([np.full(nf, FLUID), np.full(nw, WALL), np.full(nd, DUMMY)]).astype(np.int8)
     wall_of = np.concatenate([nf + np.arange(nw), nf + walls.dummy_wall]).astype(np.int64)
 
@@ -173,7 +179,7 @@ def build(case) -> tuple[Particles, Scene]:
 
         clear = clear_water_height(xf, [np.asarray(z.polygon, float) for z in case.porous.zones], d0)
         fluid_height = clear if clear > 0.0 else fluid_height
-    scene = Scene(d0, h, rho0, dw, polylines, walls, probes, lo, hi, fluid_height)
+    scene = Scene(d0, h, rho0, dw, polylines, walls, probes, lo, hi, fluid_height, storage)
     if any(pr.type != "pressure" for pr in case.probes):
         from ..probes import build_probe
 

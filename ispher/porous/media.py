@@ -45,6 +45,9 @@ class PorousMedia:
         self.seg_b = np.concatenate([s[1] for s in segs])
         self._fixed_zone = None  # zone index of the boundary particles (they do not move)
         self._zone = None  # zone index of every centre at the last state()
+        #: storage porosity (``porous.storage``): a particle in a zone holds pore water only
+        self.storage = bool(porous.storage)
+        self.ramp = scene.storage
 
     def zone_index(self, x: np.ndarray, *, on_edge: float = 0.0) -> np.ndarray:
         """Index of the zone holding each point, -1 outside all. ``on_edge > 0`` also counts the
@@ -58,14 +61,11 @@ class PorousMedia:
         Fluid particles take the porosity of where they are now; wall particles on a zone's
         outline (within 1e-6 D0) count as inside it; the builder places walls half a spacing behind
         the wall line, so in the shipped cases none is (docs/porous.md, "The discrete step")."""
-        if self._fixed_zone is None:
-            self._fixed_zone = self.zone_index(x[n_fluid:n_centre], on_edge=1e-6 * self.spacing)
-        zone = np.concatenate([self.zone_index(x[:n_fluid]), self._fixed_zone])
+        zone = np.concatenate([self.zone_index(x[:n_fluid]), self._wall_zone(x, n_fluid, n_centre)])
         self._zone = zone
         inside = zone >= 0
-        zi = zone[inside]
         n = np.ones(n_centre)
-        n[inside] = self.n[zi]
+        n[inside] = self.n[zone[inside]]
         drag = np.zeros(n_fluid)
         fin = inside[:n_fluid]
         zf = zone[:n_fluid][fin]
@@ -75,6 +75,22 @@ class PorousMedia:
         c = n.copy()
         c[:n_fluid] = n[:n_fluid] / (1.0 + dt * drag)
         return n, drag, c
+
+    def storage_porosity(self, x: np.ndarray, n_fluid: int, n_centre: int) -> np.ndarray:
+        """The porosity of storage (``porous.storage``) of each centre at ``x`` (length n_centre): the
+        fluid particles' ramps from 1 to the zone's across the interface zone (:func:`ramped_porosity`),
+        the walls' is their zone's (:meth:`state`)."""
+        n = np.ones(n_centre)
+        n[:n_fluid] = self.ramp(x[:n_fluid])
+        walls = self._wall_zone(x, n_fluid, n_centre)
+        n[n_fluid:][walls >= 0] = self.n[walls[walls >= 0]]
+        return n
+
+    def _wall_zone(self, x, n_fluid, n_centre):
+        """Zone index of the wall particles (they do not move: found once)."""
+        if self._fixed_zone is None:
+            self._fixed_zone = self.zone_index(x[n_fluid:n_centre], on_edge=1e-6 * self.spacing)
+        return self._fixed_zone
 
     def pressure_jump(self, x, u, drag, porosity, n_fluid: int, reach: float, rho0: float):
         """What the pressure gradient of the step needs to carry P across an interface (its

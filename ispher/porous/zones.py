@@ -6,6 +6,8 @@ that lie on a wall, where there is no fluid on the other side).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 
@@ -128,3 +130,50 @@ def interface_segments(polygon: np.ndarray, walls: list[np.ndarray], spacing: fl
     if not starts:
         return np.zeros((0, 2)), np.zeros((0, 2))
     return np.asarray(starts), np.asarray(ends)
+
+
+@dataclass(frozen=True)
+class StorageRamp:
+    """The porosity of storage of ``porous.storage`` at any points (:func:`ramped_porosity`)."""
+    polygons: tuple
+    segments: tuple  # per zone, the (starts, ends) of its fluid-facing outline
+    porosity: np.ndarray
+    half_width: float
+
+    def __call__(self, x: np.ndarray) -> np.ndarray:
+        return ramped_porosity(x, self.polygons, self.segments, self.porosity, self.half_width)
+
+
+def storage_ramp(porous, wall_lines, spacing: float) -> StorageRamp | None:
+    """The storage ramp of a case's ``porous`` section over the walls ``wall_lines`` (polylines), or
+    None without storage porosity."""
+    if porous is None or not porous.storage:
+        return None
+    polygons = tuple(np.asarray(z.polygon, float) for z in porous.zones)
+    lines = [np.asarray(w, float) for w in wall_lines]
+    return StorageRamp(polygons, tuple(interface_segments(p, lines, spacing) for p in polygons),
+                       np.array([z.porosity for z in porous.zones]), 0.5 * porous.interface.width * spacing)
+
+
+def ramped_porosity(x: np.ndarray, polygons, segments, porosity, half_width: float) -> np.ndarray:
+    """Porosity of each row of ``x`` that ramps linearly from 1 to the zone's across the band of
+    ``half_width`` on each side of a zone's fluid-facing outline (``segments``, per zone, from
+    :func:`interface_segments`), and is the zone's (1 outside) away from it: the storage porosity of
+    ``porous.storage``, whose particles change their medium volume m / (n rho0) gradually as they
+    cross an interface instead of by 1/n in one step (which shot them off). Zones sharing an edge
+    ramp through 1 there."""
+    n = np.ones(len(x))
+    zone = zone_index(x, polygons)
+    inside = zone >= 0
+    n[inside] = np.asarray(porosity, float)[zone[inside]]
+    for k, (a, b) in enumerate(segments):
+        if not len(a):
+            continue
+        d = distance_to_segments(x, a, b)
+        near = np.flatnonzero(d < half_width)
+        if near.size == 0:
+            continue
+        signed = np.where(zone[near] == k, d[near], -d[near])
+        n[near] = 1.0 + (0.5 + 0.5 * signed / half_width) * (porosity[k] - 1.0)
+    return n
+

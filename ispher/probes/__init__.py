@@ -11,7 +11,9 @@ dummy particles never change index, so a probe may keep their indices.
   interpolant holds at x: it conserves mass, does not see the particle order inside the
   column and resolves a fraction of D0, whereas "the highest particle within +-D0" jumps
   in steps of D0 and sits D0/2 below the surface. It assumes one layer of water over the
-  bed (no overturning jet, no air pocket) and a bed that varies little over 2h.
+  bed (no overturning jet, no air pocket) and a bed that varies little over 2h. With
+  storage porosity (``porous.storage``) ``V_b`` is the medium volume ``m_b / (n_b rho0)``,
+  so through a porous zone it reads the level of the water in the pores.
 * ``ForceProbe`` (thesis 4.3, PHYSICS.md "F = sum P_i D0"): ``F = sum_i P_i ds_i`` over
   the wall particles of a face, ``ds_i`` the length of the wall cell each one stands for
   (``WallParticles.cell_length``); per unit width, N/m; on a plane face this is
@@ -96,12 +98,16 @@ class GaugeProbe:
     w1: np.ndarray
     reach: float  # 2h
     rho0: float
+    storage: object = None  # porous.storage: the porosity of storage (StorageRamp), a particle's volume m/(n rho0)
 
     def sample(self, P) -> float:
         nf = P.n_fluid
         dx = np.abs(P.x[:nf, 0] - self.x)
         sel = dx < self.reach
-        depth = float(np.sum(P.mass[:nf][sel] / self.rho0 * np.interp(dx[sel], self.s, self.w1)))
+        volume = P.mass[:nf][sel] / self.rho0
+        if self.storage is not None:  # the medium's volume: through a porous zone the gauge reads its level
+            volume = volume / self.storage(P.x[:nf][sel])
+        depth = float(np.sum(volume * np.interp(dx[sel], self.s, self.w1)))
         return self.bed + depth - self.datum
 
 
@@ -188,7 +194,8 @@ def build_probe(pr, *, case, particles, scene):
     if pr.type == "gauge":
         s, w1 = column_kernel(scene.h)
         bed = bed_elevation(pr.x, scene.polylines, P.x[:P.n_fluid], d0)
-        return GaugeProbe(pr.name, float(pr.x), bed, float(pr.datum), s, w1, 2.0 * scene.h, scene.rho0)
+        return GaugeProbe(pr.name, float(pr.x), bed, float(pr.datum), s, w1, 2.0 * scene.h, scene.rho0,
+                          scene.storage)
     if pr.type == "fluid_pressure":
         point = np.asarray(pr.position, float)
         polygons = tuple(np.asarray(z.polygon, float) for z in case.porous.zones) if case.porous else ()
