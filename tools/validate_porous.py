@@ -7,9 +7,10 @@ the Darcy-Forchheimer column.
     python tools/validate_porous.py --breakwater [--out out/porous_breakwater] [--set ...] [--no-run]
 
 ``--liu`` runs cases/porous_dam_break_liu.yaml (gauges every 2 cm) and compares the
-free-surface profile at t = 0.35, 0.75, 1.15, 1.55, 1.95 s with the laboratory profiles
-(../shared/reference/liu1999_porous_dambreak_olaflow, b2..b6): RMS of the elevation
-difference at the data points, and a plot. ``--bed`` runs cases/porous_bed.yaml and compares
+free-surface profile at t = 0, 0.35, 0.75, 1.15, 1.55, 1.95 s with the laboratory profiles
+(../shared/reference/liu1999_porous_dambreak_olaflow, b1..b6): RMS of the elevation
+difference at the data points (at t = 0, whose data are the step's four corners, at the
+gauges), and a plot. ``--bed`` runs cases/porous_bed.yaml and compares
 the crest height H(x) / H_i, and with ``--control DIR`` (a run of cases/porous_bed_control.yaml,
 the same wave over a solid floor) the ratio H_bed / H_solid gauge by gauge, which takes out
 what the numerics alone do to the wave, with Packwood & Peregrine (1980) as the thesis reads it
@@ -39,7 +40,7 @@ sys.path.insert(0, str(ROOT / "tools"))
 from _refdata import load_run, particle_frames, pyplot, run_case, save_figure  # noqa: E402
 
 LIU = ROOT.parent / "shared" / "reference" / "liu1999_porous_dambreak_olaflow"
-LIU_TIMES = {"b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
+LIU_TIMES = {"b1": 0.0, "b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
 G = 9.81
 
 
@@ -66,17 +67,24 @@ def liu(args):
     s = r["summary"]
     print(status_line(s))
     plt = pyplot()
-    fig, axes = plt.subplots(len(LIU_TIMES), 1, figsize=(8, 11), sharex=True)
-    print("\n| t (s) | RMS eta error (m) | RMS / reservoir depth 0.353 m | data points |\n|---|---|---|---|")
+    fig, axes = plt.subplots(len(LIU_TIMES), 1, figsize=(8, 13), sharex=True)
+    print("\n| t (s) | RMS eta error (m) | RMS / reservoir depth 0.353 m | compared at |\n|---|---|---|---|")
     total = []
     for ax, (name, t) in zip(axes, LIU_TIMES.items()):
         data = np.loadtxt(LIU / f"{name}.dat")
         x, eta, t_run = gauge_profile(r["probes"], t)
-        m = (data[:, 0] >= x[0]) & (data[:, 0] <= x[-1])
-        d = np.interp(data[m, 0], x, eta) - data[m, 1]
+        if len(data) < 10:
+            # b1 (t = 0) is the initial step, four corner points: compared at the gauges instead (the gauges
+            # within 2h of the reservoir's edge read the kernel's smoothing of the step)
+            d = eta - np.interp(x, data[:, 0], data[:, 1])
+            where = f"{len(x)} gauges"
+        else:
+            m = (data[:, 0] >= x[0]) & (data[:, 0] <= x[-1])
+            d = np.interp(data[m, 0], x, eta) - data[m, 1]
+            where = f"{int(m.sum())} data points"
         rms = float(np.sqrt(np.mean(d * d)))
         total.append(d)
-        print(f"| {t:.2f} | {rms:.4f} | {rms / 0.35335:.1%} | {int(m.sum())} |")
+        print(f"| {t:.2f} | {rms:.4f} | {rms / 0.35335:.1%} | {where} |")
         ax.plot(data[:, 0], data[:, 1], "ko", ms=3, label="Liu et al. 1999 (experiment)")
         ax.plot(x, eta, "-", label=f"ispher t = {t_run:.3f} s")
         ax.axvspan(0.30, 0.59, color="0.85", zorder=0)
@@ -86,7 +94,9 @@ def liu(args):
         ax.legend(fontsize=7, loc="upper right")
         ax.set_title(f"t = {t} s (RMS {rms * 100:.1f} cm)", fontsize=8)
     allv = np.concatenate(total)
-    print(f"\nall five times: RMS {np.sqrt(np.mean(allv ** 2)):.4f} m")
+    later = np.concatenate(total[1:])
+    print(f"\nall six times: RMS {np.sqrt(np.mean(allv ** 2)):.4f} m; the five after the release: "
+          f"{np.sqrt(np.mean(later ** 2)):.4f} m")
     axes[-1].set_xlabel("x (m); grey: porous block")
     fig.tight_layout()
     path = Path(args.fig_dir or out) / "liu1999_profiles.png"
