@@ -489,3 +489,24 @@ def test_storage_porosity_keeps_a_saturated_bed_at_rest_hydrostatic():
     inner = (y > 0.05) & (y < 0.33)
     assert p[inner].mean() / (1000.0 * G * (0.4 - y[inner])).mean() == pytest.approx(1.0, abs=0.02)
     assert np.linalg.norm(P.u[:P.n_fluid], axis=1).max() < 0.01 * np.sqrt(G * 0.4)
+
+
+def test_a_resumed_storage_run_repeats_the_run(tmp_path):
+    """Storage porosity keeps its state in the particles (masses n m) and the step's volumes: water
+    entering a dry layer, run to 0.12 s with checkpoints every 0.05 s and resumed from the last one
+    (0.10 s), repeats the gauges' rows after the checkpoint."""
+    from ispher.io import read_probes_csv
+    from ispher.simulation import Simulation
+
+    out = tmp_path / "run"
+    case = filling_layer(True, end=0.12, porosity=0.5)
+    full = Simulation(case, out_dir=out, progress=False, checkpoint_every=0.05)
+    assert full.run().status == "ok"
+    a = read_probes_csv(out / "probes.csv")
+    resumed = Simulation(case, out_dir=out, progress=False, resume=True)
+    assert 0.1 - 1e-12 <= resumed.t < 0.12
+    assert resumed.run().status == "ok"
+    b = read_probes_csv(out / "probes.csv")
+    assert np.array_equal(a["t"], b["t"]) and (b["t"] > resumed.resumed_from).sum() >= 3
+    for name in ("g1", "g2", "g3"):
+        np.testing.assert_allclose(b[name], a[name], rtol=1e-10, atol=0)
