@@ -3,7 +3,7 @@ the Darcy-Forchheimer column.
 
     python tools/validate_porous.py --liu  [--out out/porous_liu] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_porous.py --bed  [--out out/porous_bed] [--set ...] [--no-run]
-    python tools/validate_porous.py --darcy
+    python tools/validate_porous.py --darcy [--set KEY=VALUE ...]
     python tools/validate_porous.py --breakwater [--out out/porous_breakwater] [--set ...] [--no-run]
 
 ``--liu`` runs cases/porous_dam_break_liu.yaml (gauges every 2 cm) and compares the
@@ -298,13 +298,13 @@ def velocity_fields(out: Path, fig_dir: Path, t_face: float, block: np.ndarray):
     print(f"wrote {path}")
 
 
-def darcy(_args):
+def darcy(args):
     sys.path.insert(0, str(ROOT / "tests"))
     from test_porous import column_speeds, darcy_column
     from ispher.case import case_from_dict
 
     for d0 in (0.01, 0.005):
-        rows = column_speeds(case_from_dict(darcy_column(d0=d0), source="<column>"))
+        rows = column_speeds(case_from_dict(darcy_column(d0=d0), source="<column>", overrides=args.set))
         late = rows[rows[:, 0] > 0.05]
         ratio = late[:, 1] / late[:, 2]
         print(f"D0 = {d0} m: {len(rows)} steps; measured / Darcy-Forchheimer speed over t > 0.05 s: "
