@@ -1,6 +1,6 @@
 """Damping of a standing wave over a porous bed against linear Darcy theory (issue 5).
 
-    python tools/porous_sloshing.py --linear [--spacing 0.02] [--modes 4] [--cf-off]
+    python tools/porous_sloshing.py --linear [--spacing 0.02] [--modes 4] [--cf-off] [--storage]
     python tools/porous_sloshing.py [--spacing 0.02] [--end 8] [--amplitude 0.01] [--cf-off]
                                     [--only bed|control] [--peaks] [--set KEY=VALUE ...]
 
@@ -41,9 +41,9 @@ from ispher.porous.wave_damping import darcy_damping_rate, darcy_wave_mode  # no
 G = 9.81
 
 
-def case_dict(*, spacing, length, depth, bed, end, cf_off, sets=(), porous=True):
+def case_dict(*, spacing, length, depth, bed, end, cf_off, sets=(), porous=True, storage=False):
     """The tank: clear water of ``depth`` over a bed of ``bed`` (porous=False: on a solid floor), with the
-    ``--set`` overrides ``sets``."""
+    ``--set`` overrides ``sets`` (``storage``: the bed with ``porous.storage``)."""
     floor = bed if porous else 0.0
     data = {
         "name": "porous_sloshing" if porous else "sloshing_control",
@@ -60,7 +60,7 @@ def case_dict(*, spacing, length, depth, bed, end, cf_off, sets=(), porous=True)
         if cf_off:
             from ispher.porous.properties import mcdougal_permeability
             zone = {**zone, "permeability": mcdougal_permeability(0.0055, 0.39), "cf": 1e-9}
-        data["porous"] = {"zones": [zone]}
+        data["porous"] = {"zones": [zone], "storage": storage}
     from ispher.case import apply_overrides
     return apply_overrides(data, list(sets), source="--set") if sets else data
 
@@ -204,12 +204,13 @@ def main(argv=None):
                     help="no run: the linearised step's modal damping (bed minus control) against theory")
     ap.add_argument("--modes", type=int, default=4, help="--linear: modes 1..N")
     ap.add_argument("--only", choices=("bed", "control"), help="run one of the two tanks")
+    ap.add_argument("--storage", action="store_true", help="the bed with storage porosity (porous.storage)")
     ap.add_argument("--set", dest="sets", action="append", default=[], metavar="KEY=VALUE",
                     help="a case override for both tanks (e.g. shifting.velocity=1)")
     args = ap.parse_args(argv)
 
     common = dict(spacing=args.spacing, length=args.length, depth=args.depth, bed=args.bed, end=args.end,
-                  cf_off=args.cf_off, sets=tuple(args.sets))
+                  cf_off=args.cf_off, sets=tuple(args.sets), storage=args.storage)
     if args.linear:
         linear_check(args, common)
         return
