@@ -618,12 +618,12 @@ class ISPHStep:
             skip[nc:] = dry[P.wall_of[nc - nf:] - nf]
         return skip
 
-    def _surface_model(self, x, offsets, indices, surface, skip, S, gs, count, storage=None):
+    def _surface_model(self, x, offsets, indices, surface, skip, S, gs, count, porosity=None):
         """Dirichlet rows, ghost terms and surface normals at ``x``, given the dry boundary particles
         ``skip`` (:meth:`_dry_boundary`) and the support present around each centre (``S``, ``gs`` =
         grad S and the neighbour ``count``: :func:`~ispher.engine.operators.wet_support_and_divergence`).
-        ``storage``: the fluid particles' porosity of storage (``porous.storage``), whose pore water has
-        n times a full support's neighbours (the spray test expects that many).
+        ``porosity``: the fluid particles' porosity of storage (``porous.storage``), whose pore water has
+        n times a full support's neighbours (the spray test expects that many), or None.
 
         Ghost model: a centre with Shepard sum ``S < 1`` near a flagged surface is taken to
         sit at the distance ``d`` inside a flat surface with that ``S`` (table
@@ -640,7 +640,7 @@ class ISPHStep:
         h = self.h
         spray = np.zeros(nc, np.bool_)
         if self.spray_neighbours > 0:
-            spray[:nf] = count[:nf] < (self.spray_neighbours if storage is None else self.spray_neighbours * storage)
+            spray[:nf] = count[:nf] < (self.spray_neighbours if porosity is None else self.spray_neighbours * porosity)
             surface |= spray  # in place: the step's surface flags
         near = ops.near_flagged(x, surface, nf, nc, offsets, indices, 2.0 * h)
         if self.surface_model == "dirichlet":

@@ -73,7 +73,7 @@ def liu(args):
     for ax, (name, t) in zip(axes, LIU_TIMES.items()):
         data = np.loadtxt(LIU / f"{name}.dat")
         x, eta, t_run = gauge_profile(r["probes"], t)
-        if len(data) < 10:
+        if name == "b1":
             # b1 (t = 0) is the initial step, four corner points: compared at the gauges instead (the gauges
             # within 2h of the reservoir's edge read the kernel's smoothing of the step)
             d = eta - np.interp(x, data[:, 0], data[:, 1])

@@ -45,8 +45,7 @@ class PorousMedia:
         self.seg_b = np.concatenate([s[1] for s in segs])
         self._fixed_zone = None  # zone index of the boundary particles (they do not move)
         self._zone = None  # zone index of every centre at the last state()
-        #: storage porosity (``porous.storage``): a particle in a zone holds pore water only
-        self.storage = bool(porous.storage)
+        #: the porosity of storage (``porous.storage``: a particle in a zone holds pore water only), or None
         self.ramp = scene.storage
 
     def zone_index(self, x: np.ndarray, *, on_edge: float = 0.0) -> np.ndarray:
@@ -75,6 +74,11 @@ class PorousMedia:
         c = n.copy()
         c[:n_fluid] = n[:n_fluid] / (1.0 + dt * drag)
         return n, drag, c
+
+    @property
+    def storage(self) -> bool:
+        """Whether the case has storage porosity (``porous.storage``)."""
+        return self.ramp is not None
 
     def storage_porosity(self, x: np.ndarray, n_fluid: int, n_centre: int) -> np.ndarray:
         """The porosity of storage (``porous.storage``) of each centre at ``x`` (length n_centre): the
