@@ -193,6 +193,16 @@ def test_goring_motion_law():
         assert math.isclose((Vp - Vm) / (2 * h), a, rel_tol=1e-2, abs_tol=1e-4)
 
 
+def test_goring_motion_does_not_depend_on_the_runs_end():
+    """A run to 2 s moves the paddle as the first 2 s of a run to 7 s, to the last bit (the paddle's
+    round-off once changed a solitary wave's crest 12 m on by 5 %)."""
+    from ispher.waves.paddle import GoringMotion
+
+    short, long = (GoringMotion(amplitude=0.11, depth=0.4, g=G, start_ratio=0.002, t_end=end) for end in (2.0, 7.0))
+    for t in np.linspace(0.0, 2.0, 97):
+        assert short(t) == long(t)
+
+
 def test_series_motion(tmp_path):
     from ispher.waves.paddle import SeriesMotion
 

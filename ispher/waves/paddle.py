@@ -24,17 +24,21 @@ from .solitary import celerity, wave_number
 
 
 class GoringMotion:
-    """Goring's (1978) solitary-wave piston law (thesis eq. 3.25), integrated to ``t_end``."""
+    """Goring's (1978) solitary-wave piston law (thesis eq. 3.25), integrated to ``t_end``.
+
+    The integration step is a fixed 1e-3 of the wave's time scale 1/(k c), whatever ``t_end``: a run
+    to 7 s moves the paddle as the first 7 s of a run to 20 s, bit for bit (with a step that
+    divided ``t_end`` the two differed by round-off, and a solitary wave's crest 12 m on by 5 %)."""
 
     def __init__(self, *, amplitude: float, depth: float, g: float, start_ratio: float, t_end: float):
         self.A, self.d = amplitude, depth
         self.k = wave_number(amplitude, depth)
         self.c = celerity(amplitude, depth, g)
         self.lam = math.acosh(1.0 / math.sqrt(start_ratio)) / self.k
-        n = max(int(math.ceil(t_end * self.k * self.c / 1e-3)), 16)  # 1e-3 of the wave's time scale
-        self.t = np.linspace(0.0, t_end, n + 1)
+        dt = 1e-3 / (self.k * self.c)  # 1e-3 of the wave's time scale
+        n = max(int(math.ceil(t_end / dt)), 16)
+        self.t = dt * np.arange(n + 1)  # to t_end or beyond
         X = np.zeros(n + 1)
-        dt = self.t[1] - self.t[0]
         for i in range(n):  # classical RK4 of dX/dt = V(t, X)
             t, x = self.t[i], X[i]
             k1 = self.velocity_at(t, x)
