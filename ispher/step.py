@@ -266,6 +266,17 @@ class ISPHStep:
         self.shift_rest_speed = float(sh.rest_speed) * np.sqrt(g_abs * scene.fluid_height)
         self.shift_rest_memory = float(sh.rest_memory) * np.sqrt(scene.fluid_height / g_abs)
         self.shift_velocity = float(sh.velocity)
+        # the velocity-scaled shift's speed with a memory (shifting.velocity_memory): each particle's
+        # largest recent speed, indexed by particle id; None: its present speed. A shift that beats at
+        # twice a standing wave's frequency pumps it (+0.019 /s, where the linearised step damps at
+        # 0.037 /s; docs/stability.md, "A shift with a memory")
+        self.shift_speed_memory = float(sh.velocity_memory) * np.sqrt(scene.fluid_height / g_abs)
+        self.shift_speed = None
+        if self.shift_speed_memory > 0.0 and self.shift_velocity > 0.0 and sh.velocity_scale == "speed":
+            u0 = particles.u[:particles.n_fluid]
+            self.shift_speed = np.zeros(int(particles.id.max(initial=0)) + 1)
+            self.shift_speed[particles.id[:particles.n_fluid]] = np.sqrt(np.einsum("ij,ij->i", u0, u0))
+        self._shift_speed_next = None  # (ids, speeds) to commit with the step
         #: the largest fluid speed with a memory (the rest shift's gate), m/s
         u0 = particles.u[:particles.n_fluid]
         self.rest_speed = float(np.sqrt(np.max(np.einsum("ij,ij->i", u0, u0), initial=0.0)))
@@ -313,7 +324,8 @@ class ISPHStep:
         exactly as they stand, so that a resumed run sums over neighbours in the same order,
         preconditions with the same hierarchy and repeats the uninterrupted run."""
         x_ref = self._x_ref if self._nlist is not None else np.zeros((0, 2))
-        return {"x_ref": x_ref, "rebuilds": self._rebuilds, "rest_speed": self.rest_speed,
+        memory = {"shift_speed": self.shift_speed} if self.shift_speed is not None else {}
+        return {"x_ref": x_ref, "rebuilds": self._rebuilds, "rest_speed": self.rest_speed, **memory,
                 **self.solver.reuse_state(), **(self.waves.resume_state() if self.waves is not None else {})}
 
     def restore_resume_state(self, state) -> None:
@@ -321,6 +333,8 @@ class ISPHStep:
         self._rebuilds = int(state["rebuilds"])
         if "rest_speed" in state:
             self.rest_speed = float(state["rest_speed"])
+        if self.shift_speed is not None and "shift_speed" in state:
+            self.shift_speed[...] = state["shift_speed"]
         self._nlist = build_neighbour_list(x_ref, self.P.n_centre, self.cutoff) if x_ref.size else None
         self._x_ref = x_ref.copy() if x_ref.size else None
         if "ppe_counters" in state:
@@ -564,6 +578,10 @@ class ISPHStep:
         P.free_surface[:nc] = surface
         P.kind[escaped] = REMOVED
         self.wall_contacts += n_contact
+        if self._shift_speed_next is not None:
+            ids, remembered = self._shift_speed_next
+            self.shift_speed[ids] = remembered
+            self._shift_speed_next = None
         speed2 = np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])
         if storage:  # the Courant number of the particles' own (pore) speed
             speed2 *= pore[:, 0] ** 2
@@ -764,6 +782,11 @@ class ISPHStep:
         if self.shift_velocity > 0.0:
             if self.shifting.velocity_scale == "strain":
                 c = self.shift_velocity * self._strain_rate(x, u, offsets, indices) * dt
+            elif self.shift_speed is not None:
+                ids = self.P.id[:nf]
+                remembered = np.maximum(speed, self.shift_speed[ids] * np.exp(-dt / self.shift_speed_memory))
+                self._shift_speed_next = (ids.copy(), remembered)
+                c = self.shift_velocity * remembered * dt / self.hs
             else:
                 c = self.shift_velocity * speed * dt / self.hs
             if self.shifting.velocity_near_surface == "off":

@@ -76,13 +76,33 @@ def test_a_resumed_run_keeps_checkpointing_at_the_interrupted_runs_interval(tmp_
     assert overridden.t < overridden.next_checkpoint <= overridden.t + 0.005 + 1e-12
 
 
-def _column(end):
+def _column(end, **sections):
     """A water column collapsing in the tank: particles move, the neighbour list is rebuilt."""
     data = tank_case(d0=0.04, end=end, time={"end": end, "cfl": 0.3},
                      geometry={"fluid_blocks": [{"origin": [0.0, 0.0], "size": [0.16, 0.32]}]},
-                     probes=[{"name": "right", "position": [0.4, 0.02]}, {"name": "bottom", "position": [0.1, 0.0]}])
+                     probes=[{"name": "right", "position": [0.4, 0.02]}, {"name": "bottom", "position": [0.1, 0.0]}],
+                     **sections)
     data["output"] = {"interval": 0.02, "format": "xdmf"}
     return case_from_dict(data, source="<test>")
+
+
+def test_a_resumed_run_remembers_the_shifts_speeds(tmp_path):
+    """With shifting.velocity_memory each particle's remembered speed is part of the state: the
+    collapsing column resumed from its checkpoint at 0.04 s repeats the uninterrupted run to 0.07 s.
+    (That the memory changes a run where speeds fall is tests/test_inert_options.py's control.)"""
+    out = tmp_path / "run"
+    memory = {"shifting": {"velocity_memory": 10.0}}
+    full = Simulation(_column(0.07, **memory), out_dir=out, progress=False, checkpoint_every=0.04)
+    assert full.run().status == "ok"
+    a = read_probes_csv(out / "probes.csv")
+    resumed = Simulation(_column(0.07, **memory), out_dir=out, progress=False, resume=True)
+    assert 0.04 - 1e-12 <= resumed.t < 0.07
+    assert resumed.stepper.shift_speed.max() > 0.3  # m/s: the checkpoint's memory, not zeros
+    assert resumed.run().status == "ok"
+    b = read_probes_csv(out / "probes.csv")
+    assert np.array_equal(a["t"], b["t"]) and (b["t"] > resumed.resumed_from).sum() >= 3
+    for name in ("right", "bottom"):
+        np.testing.assert_allclose(b[name], a[name], rtol=1e-10, atol=0)
 
 
 @pytest.mark.slow  # ~10 s

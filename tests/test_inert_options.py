@@ -73,6 +73,9 @@ RULES = [
     ("shifting.rest_memory=1", ["shifting.at_rest=0"], [], "rest"),
     ("shifting.velocity_scale=strain", ["shifting.velocity=0"], [], "dam"),
     ("shifting.velocity_near_surface=off", ["shifting.velocity=0"], [], "dam"),
+    # water at rest whose speeds rise and fall: in a collapsing column every speed only grows at first
+    ("shifting.velocity_memory=10", ["shifting.velocity=0"], [], "rest"),
+    ("shifting.velocity_memory=10", ["shifting.velocity_scale=strain"], [], "rest"),
     ("shifting.kernel_h=1.2", ["shifting.constant=0", "shifting.at_rest=0", "shifting.velocity=0"], [], "dam"),
     ("boundaries.no_slip=false", ["physics.viscosity=none"], [], "dam"),
     # the viscous time-step limit 0.1 D0^2 / nu (4e-4 s here, under the Courant step) reads it too

@@ -100,6 +100,14 @@ def _velocity_shift_off(c: Case) -> str | None:
     return None
 
 
+def _no_speed_scale(c: Case) -> str | None:
+    if c.shifting.velocity == 0.0:
+        return _velocity_shift_off(c)
+    if c.shifting.velocity_scale != "speed":
+        return "shifting.velocity_scale = 'strain' (the velocity-scaled shift reads the strain rate, not the speed)"
+    return None
+
+
 def _all_shifts_off(c: Case) -> str | None:
     if _shift_rates_off(c) and _velocity_shift_off(c):
         return "every shift is off (shifting.constant, at_rest and velocity are 0)"
@@ -143,6 +151,7 @@ RULES: tuple[tuple[str, str, Callable[[Case], str | None]], ...] = (
     ("shifting", "rest_memory", _rest_shift_off),
     ("shifting", "velocity_scale", _velocity_shift_off),
     ("shifting", "velocity_near_surface", _velocity_shift_off),
+    ("shifting", "velocity_memory", _no_speed_scale),
     ("shifting", "kernel_h", _all_shifts_off),
     ("boundaries", "no_slip", _inviscid),
     ("fluid", "viscosity", _no_laminar_term),
