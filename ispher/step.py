@@ -74,6 +74,8 @@ break ordered; ``THESIS_AS_WRITTEN`` lists the overrides that give the thesis's 
   Fickian shifting amplifies the same modes as the symmetric gradient). While the water
   is at rest (``shifting.at_rest``) the constant shift is eight times stronger: the tank at rest
   is otherwise a slowly unstable equilibrium (drift modes under the surface, 0.44 /s).
+  ``shifting.velocity_memory`` (an experiment, off by default) scales the velocity-scaled shift by
+  each particle's largest recent speed, which does not beat at twice a standing wave's frequency.
 """
 from __future__ import annotations
 
