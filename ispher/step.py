@@ -272,16 +272,16 @@ class ISPHStep:
         # largest recent speed, indexed by particle id; None: its present speed. A shift that beats at
         # twice a standing wave's frequency pumps it (+0.019 /s, where the linearised step damps at
         # 0.037 /s; docs/stability.md, "A shift with a memory")
+        u0 = particles.u[:particles.n_fluid]
+        speed0 = np.sqrt(np.einsum("ij,ij->i", u0, u0))
         self.shift_speed_memory = float(sh.velocity_memory) * np.sqrt(scene.fluid_height / g_abs)
         self.shift_speed = None
         if self.shift_speed_memory > 0.0 and self.shift_velocity > 0.0 and sh.velocity_scale == "speed":
-            u0 = particles.u[:particles.n_fluid]
             self.shift_speed = np.zeros(int(particles.id.max(initial=0)) + 1)
-            self.shift_speed[particles.id[:particles.n_fluid]] = np.sqrt(np.einsum("ij,ij->i", u0, u0))
-        self._shift_speed_next = None  # (ids, speeds) to commit with the step
+            self.shift_speed[particles.id[:particles.n_fluid]] = speed0
+        self._shift_speed_next = None  # the fluid rows' remembered speeds, committed with the step
         #: the largest fluid speed with a memory (the rest shift's gate), m/s
-        u0 = particles.u[:particles.n_fluid]
-        self.rest_speed = float(np.sqrt(np.max(np.einsum("ij,ij->i", u0, u0), initial=0.0)))
+        self.rest_speed = float(np.max(speed0, initial=0.0))
         self.spray_neighbours = case.free_surface.spray_support * lattice_neighbours(2.0 * self.h / scene.spacing)
         self.hs = sh.kernel_h * scene.spacing
         self.norm_s = kernel_norm(self.hs)
@@ -581,8 +581,7 @@ class ISPHStep:
         P.kind[escaped] = REMOVED
         self.wall_contacts += n_contact
         if self._shift_speed_next is not None:
-            ids, remembered = self._shift_speed_next
-            self.shift_speed[ids] = remembered
+            self.shift_speed[P.id[:nf]] = self._shift_speed_next
             self._shift_speed_next = None
         speed2 = np.einsum("ij,ij->i", u_new[:nf], u_new[:nf])
         if storage:  # the Courant number of the particles' own (pore) speed
@@ -785,9 +784,8 @@ class ISPHStep:
             if self.shifting.velocity_scale == "strain":
                 c = self.shift_velocity * self._strain_rate(x, u, offsets, indices) * dt
             elif self.shift_speed is not None:
-                ids = self.P.id[:nf]
-                remembered = np.maximum(speed, self.shift_speed[ids] * np.exp(-dt / self.shift_speed_memory))
-                self._shift_speed_next = (ids.copy(), remembered)
+                remembered = np.maximum(speed, self.shift_speed[self.P.id[:nf]] * np.exp(-dt / self.shift_speed_memory))
+                self._shift_speed_next = remembered
                 c = self.shift_velocity * remembered * dt / self.hs
             else:
                 c = self.shift_velocity * speed * dt / self.hs
