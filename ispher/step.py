@@ -269,9 +269,9 @@ class ISPHStep:
         self.shift_rest_memory = float(sh.rest_memory) * np.sqrt(scene.fluid_height / g_abs)
         self.shift_velocity = float(sh.velocity)
         # the velocity-scaled shift's speed with a memory (shifting.velocity_memory): each particle's
-        # largest recent speed, indexed by particle id; None: its present speed. A shift that beats at
-        # twice a standing wave's frequency pumps it (+0.019 /s, where the linearised step damps at
-        # 0.037 /s; docs/stability.md, "A shift with a memory")
+        # largest recent speed, indexed by particle id; None: its present speed. With the present speed the
+        # sloshing tank's mode grows at 0.019-0.043 /s (three runs), where the linearised step damps it at
+        # 0.037 /s; with a 1 s memory it decays at -0.011 to +0.037 /s (docs/stability.md, "A shift with a memory")
         u0 = particles.u[:particles.n_fluid]
         speed0 = np.sqrt(np.einsum("ij,ij->i", u0, u0))
         self.shift_speed_memory = float(sh.velocity_memory) * np.sqrt(scene.fluid_height / g_abs)

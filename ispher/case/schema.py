@@ -444,8 +444,9 @@ class Shifting(_Model):
         0.0, "Memory time of the speed that scales the velocity-scaled shift (velocity_scale "
         "'speed'), over sqrt(H/g): each particle's largest recent speed s = max(|u|, s exp(-dt/tau)) "
         "instead of its present |u|. 0 = the present speed (Skillen et al. 2013). A memory longer "
-        "than half a wave period takes out the shift's beat at twice the wave frequency, which "
-        "pumps a standing wave (docs/stability.md, 'A shift with a memory').", ge=0.0, le=1000.0)
+        "than half a wave period takes out the shift's beat at twice the wave frequency; in a "
+        "sloshing tank that removed about 0.04 /s of numerical growth, and it did not help a "
+        "solitary wave (an experiment: docs/stability.md, 'A shift with a memory').", ge=0.0, le=1000.0)
     velocity_scale: Literal["speed", "strain"] = _field(
         "speed", "What scales the velocity-scaled shift: 'speed' (D = A hs |u| dt) or 'strain' "
         "(D = A hs^2 |S| dt, |S| the strain rate: Galilean invariant; an experiment).")
