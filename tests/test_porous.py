@@ -425,6 +425,30 @@ def test_solitary_attenuation_long_wave_limit_is_packwood_peregrine():
     assert np.all(finite > formula) and finite[-1] == pytest.approx(0.789, abs=0.002)
 
 
+def test_zone_geometry_against_brute_force():
+    """Point in a non-convex polygon (an L) against its two rectangles; the nearest point on a set
+    of segments (one of them degenerate) against the segments sampled at most 5e-5 m apart; no segment
+    gives an infinite distance."""
+    from ispher.porous.zones import nearest_points_on_segments, points_in_polygon
+
+    rng = np.random.default_rng(7)
+    x = rng.uniform(-0.1, 1.1, (4000, 2))
+    ell = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 0.4], [0.4, 0.4], [0.4, 1.0], [0.0, 1.0]])
+    in_ell = ((x[:, 0] > 0) & (x[:, 0] < 1) & (x[:, 1] > 0) & (x[:, 1] < 0.4)) | \
+             ((x[:, 0] > 0) & (x[:, 0] < 0.4) & (x[:, 1] > 0) & (x[:, 1] < 1))
+    assert np.array_equal(points_in_polygon(x, ell), in_ell)
+
+    a = np.array([[0.1, 0.2], [0.9, 0.9], [0.5, 0.5]])
+    b = np.array([[0.8, 0.3], [0.2, 0.7], [0.5, 0.5]])  # the last one is a point
+    foot, dist = nearest_points_on_segments(x[:300], a, b)
+    s = np.linspace(0.0, 1.0, 20_001)[:, None]  # samples at most 5e-5 m apart
+    samples = np.concatenate([p + s * (q - p) for p, q in zip(a, b)])
+    brute = np.array([np.hypot(*(samples - xi).T).min() for xi in x[:300]])
+    assert np.all(dist <= brute + 1e-12) and np.all(dist > brute - 5e-5)
+    assert np.allclose(np.hypot(*(x[:300] - foot).T), dist, rtol=0, atol=1e-15)
+    assert np.all(np.isinf(nearest_points_on_segments(x[:3], np.zeros((0, 2)), np.zeros((0, 2)))[1]))
+
+
 def test_storage_ramp_goes_from_clear_water_to_the_zone_across_the_interface():
     """The porosity of storage (porous.storage) is 1 in clear water, the zone's inside it, and linear
     across the interface zone (2 D0 each side of a fluid-facing edge); not ramped along a wall."""

@@ -39,14 +39,17 @@ class PorousMedia:
         #: interface average: None (off), SHEPARD (thesis 6.4) or LINEAR (ispher.porous.interface)
         self.averaging = {"none": None, "kernel": SHEPARD, "linear": LINEAR}[porous.interface.averaging]
         self.half_width = 0.5 * porous.interface.width * scene.spacing
-        walls = [np.asarray(pts, float) for _, pts in scene.polylines]
-        segs = [interface_segments(poly, walls, scene.spacing) for poly in self.polygons]
+        #: the porosity of storage (``porous.storage``: a particle in a zone holds pore water only), or None
+        self.ramp = scene.storage
+        if self.ramp is not None:  # the builder found the interface lines for the ramp already
+            segs = self.ramp.segments
+        else:
+            walls = [np.asarray(pts, float) for _, pts in scene.polylines]
+            segs = [interface_segments(poly, walls, scene.spacing) for poly in self.polygons]
         self.seg_a = np.concatenate([s[0] for s in segs])
         self.seg_b = np.concatenate([s[1] for s in segs])
         self._fixed_zone = None  # zone index of the boundary particles (they do not move)
         self._zone = None  # zone index of every centre at the last state()
-        #: the porosity of storage (``porous.storage``: a particle in a zone holds pore water only), or None
-        self.ramp = scene.storage
 
     def zone_index(self, x: np.ndarray, *, on_edge: float = 0.0) -> np.ndarray:
         """Index of the zone holding each point, -1 outside all. ``on_edge > 0`` also counts the

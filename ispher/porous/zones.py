@@ -2,7 +2,8 @@
 
 Pure geometry on the case's polygons (no SPH): the crossing-number point-in-polygon test,
 segment distances, and the interface lines of thesis 6.4 (a zone's edges minus the parts
-that lie on a wall, where there is no fluid on the other side).
+that lie on a wall, where there is no fluid on the other side). The point tests are numba
+loops: with storage porosity they run several times per step and at every gauge sample.
 """
 from __future__ import annotations
 
@@ -10,37 +11,62 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..engine.jit import jit_parallel, prange
+
 
 def points_in_polygon(x: np.ndarray, polygon: np.ndarray) -> np.ndarray:
     """Crossing-number test: True for the rows of ``x`` (n, 2) inside ``polygon`` (m, 2)."""
-    x = np.asarray(x, float)
-    px, py = x[:, 0], x[:, 1]
-    inside = np.zeros(len(x), bool)
-    xa, ya = polygon[:, 0], polygon[:, 1]
-    xb, yb = np.roll(xa, -1), np.roll(ya, -1)
-    for x1, y1, x2, y2 in zip(xa, ya, xb, yb):
-        if y1 == y2:
-            continue
-        straddle = (y1 > py) != (y2 > py)
-        xc = x1 + (py - y1) * (x2 - x1) / (y2 - y1)
-        inside ^= straddle & (px < xc)
+    return _points_in_polygon(np.ascontiguousarray(x, dtype=np.float64),
+                              np.ascontiguousarray(polygon, dtype=np.float64))
+
+
+@jit_parallel
+def _points_in_polygon(x, polygon):
+    n, m = x.shape[0], polygon.shape[0]
+    inside = np.zeros(n, np.bool_)
+    for i in prange(n):
+        px, py = x[i, 0], x[i, 1]
+        crossings = False
+        for k in range(m):
+            x1, y1 = polygon[k, 0], polygon[k, 1]
+            x2, y2 = polygon[(k + 1) % m, 0], polygon[(k + 1) % m, 1]
+            if y1 == y2:
+                continue
+            if ((y1 > py) != (y2 > py)) and px < x1 + (py - y1) * (x2 - x1) / (y2 - y1):
+                crossings = not crossings
+        inside[i] = crossings
     return inside
 
 
 def nearest_points_on_segments(x: np.ndarray, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The nearest point of the segments a[k]-b[k] to each row of ``x`` (n, 2), and its distance."""
-    x = np.asarray(x, float)
-    best = np.full(len(x), np.inf)
-    foot = np.zeros_like(x)
-    for p, q in zip(a, b):
-        d = q - p
-        L2 = float(d @ d)
-        t = np.clip(((x - p) @ d) / L2, 0.0, 1.0) if L2 > 0.0 else np.zeros(len(x))
-        f = p + t[:, None] * d
-        dist = np.hypot(x[:, 0] - f[:, 0], x[:, 1] - f[:, 1])
-        closer = dist < best
-        best[closer] = dist[closer]
-        foot[closer] = f[closer]
+    """The nearest point of the segments a[k]-b[k] to each row of ``x`` (n, 2), and its distance
+    (inf where there is no segment; the first of equally near segments wins)."""
+    return _nearest_points_on_segments(np.ascontiguousarray(x, dtype=np.float64),
+                                       np.ascontiguousarray(a, dtype=np.float64).reshape(-1, 2),
+                                       np.ascontiguousarray(b, dtype=np.float64).reshape(-1, 2))
+
+
+@jit_parallel
+def _nearest_points_on_segments(x, a, b):
+    n = x.shape[0]
+    foot = np.zeros((n, 2))
+    best = np.full(n, np.inf)
+    for i in prange(n):
+        if a.shape[0] == 0:
+            continue
+        best2 = np.inf
+        for k in range(a.shape[0]):
+            d0, d1 = b[k, 0] - a[k, 0], b[k, 1] - a[k, 1]
+            length2 = d0 * d0 + d1 * d1
+            t = 0.0
+            if length2 > 0.0:
+                t = min(max(((x[i, 0] - a[k, 0]) * d0 + (x[i, 1] - a[k, 1]) * d1) / length2, 0.0), 1.0)
+            f0, f1 = a[k, 0] + t * d0, a[k, 1] + t * d1
+            r2 = (x[i, 0] - f0) ** 2 + (x[i, 1] - f1) ** 2
+            if r2 < best2:
+                best2 = r2
+                foot[i, 0], foot[i, 1] = f0, f1
+        best[i] = np.hypot(x[i, 0] - foot[i, 0], x[i, 1] - foot[i, 1])  # as np.hypot, to the last bit
     return foot, best
 
 
