@@ -383,15 +383,21 @@ class Simulation:
         if previous is not None:
             signal.signal(signal.SIGINT, previous)
 
+    #: the last steps of a run are equal, each at least (n - 1) / n of the step (n of them)
+    ENDING_STEPS = 10
+
     @staticmethod
     def _step_to_end(dt, remaining):
-        """``dt``, or when fewer than two steps remain, equal steps that land on the end time.
+        """``dt``, or when fewer than ``ENDING_STEPS`` steps remain, equal steps that land on the end
+        time, each at least 0.9 ``dt``.
 
         A last step much shorter than the others is avoided: the density source scales as
         ``1/dt^2``, and a sliver of a step turns a round-off density error into a pressure
-        kick (measured: a tank at rest got a 3x velocity jump from a 1e-6 s last step).
+        kick (measured: a tank at rest got a 3x velocity jump from a 1e-6 s last step). Landing
+        in two steps was not enough: two steps of 0.58 dt at the end of the porous bed at
+        D0 = 0.02 m dropped the pressure probes by 180 Pa (5 %) in the last samples.
         """
-        if remaining <= 2.0 * dt:
+        if remaining <= Simulation.ENDING_STEPS * dt:
             return remaining / math.ceil(remaining / dt - 1e-9)
         return dt
 

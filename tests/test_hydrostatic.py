@@ -73,3 +73,19 @@ def test_the_scheme_as_the_thesis_writes_it_does_not_hold_the_tank(alpha):
     result = sim.run(on_step=[lambda s, r: v_max.append(r.v_max)])
     assert result.status == "ok", result.reason
     assert max(v_max) > 10 * 0.01 * np.sqrt(G * DEPTH), max(v_max)
+
+
+def test_a_run_lands_on_its_end_in_equal_steps_near_the_step_before():
+    """The last steps of a run are equal and at least 0.9 of the step before them, and the run ends
+    on time.end: a short last step would kick the pressure (the density source scales as 1/dt^2)."""
+    from ispher.case import case_from_dict
+    from conftest import tank_case
+
+    case = case_from_dict(tank_case(d0=0.04, alpha=0.05, end=0.3137), source="<landing>")
+    sim = Simulation(case, progress=False)
+    assert sim.run().status == "ok"
+    dt = np.asarray(sim.diag["dt"])
+    assert sim.t == pytest.approx(0.3137, abs=1e-12) and dt.sum() == pytest.approx(0.3137, abs=1e-12)
+    ending = dt[-Simulation.ENDING_STEPS:]
+    assert np.ptp(ending) < 1e-12 * ending[0]
+    assert np.all(dt[1:] / dt[:-1] > 0.89)
