@@ -51,9 +51,9 @@ def _nearest_points_on_segments(x, a, b):
     n = x.shape[0]
     foot = np.zeros((n, 2))
     best = np.full(n, np.inf)
+    if a.shape[0] == 0:
+        return foot, best
     for i in prange(n):
-        if a.shape[0] == 0:
-            continue
         best2 = np.inf
         for k in range(a.shape[0]):
             d0, d1 = b[k, 0] - a[k, 0], b[k, 1] - a[k, 1]
