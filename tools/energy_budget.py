@@ -7,8 +7,11 @@ For each saved frame (every K-th): KE = sum m |u|^2 / 2 and PE - PE(0) = sum m g
 fluid particles outside the porous zones (m = rho0 D0^2, the lattice mass to within its
 calibration), their sum, and, in porous zones (their polygons, as the engine assigns particles
 to them), the rate at which the drag of thesis eq. 6.4 dissipates energy, per unit width: Darcy (mu/K_p) |u|^2 and
-Forchheimer rho C_f/sqrt(K_p) |u|^3 per unit volume (u the discharge velocity), integrated over
+Forchheimer rho C_f n/sqrt(K_p) |u|^3 per unit volume (u the discharge velocity), integrated over
 the zone's particles (volume D0^2 each) and, by the trapezoid rule over the frames, in time.
+These are the drag force times u: eq. 6.4, du/dt = ... - (nu n/K_p) u - (C_f n^2/sqrt(K_p)) |u| u,
+times the pore water's momentum per unit volume over u, rho/n. (Before session 26 the Forchheimer
+term lacked the factor n and read 1/n = 2.6 times too high in the thesis's beds.)
 
 What it is for: an inviscid wave's energy should stay constant, apart from what a paddle or a
 porous bed puts in or takes out; a growing total is energy the numerics inject. PE(0) is the
@@ -59,7 +62,7 @@ def budget(run: Path) -> list[dict]:
         for k, z in enumerate(zones):  # each zone's own K_p and C_f
             inside = fluid & (zone == k)
             darcy += rho0 * nu / z.permeability * u2[inside].sum() * vol
-            forch += rho0 * z.cf / math.sqrt(z.permeability) * (u2[inside] ** 1.5).sum() * vol
+            forch += rho0 * z.cf * z.porosity / math.sqrt(z.permeability) * (u2[inside] ** 1.5).sum() * vol
         rows.append({"t": fr["t"], "ke": ke, "pe": pe, "darcy_w": darcy, "forchheimer_w": forch})
     ts = np.array([r["t"] for r in rows])
     for key in ("darcy", "forchheimer"):
