@@ -15,9 +15,11 @@ the crest height H(x) / H_i, and with ``--control DIR`` (a run of cases/porous_b
 the same wave over a solid floor) the ratio H_bed / H_solid gauge by gauge, which takes out
 what the numerics alone do to the wave, with Packwood & Peregrine (1980) as the thesis reads it
 (FORMULAS.md: H/H_i = 1/(1 + C_s H_i x / h0^2), C_s = 0.4 K_h h_p / (C_0 h0)) and with the same
-energy balance over the bed's and the water's finite depths (ispher.porous.wave_damping), and the pressure
-pairs 1 mm either side of the interface (difference over the local peak dynamic pressure,
-goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
+energy balance over the bed's and the water's finite depths (ispher.porous.wave_damping), the wave's
+energy from each gauge's record (c times the integral of eta^2 over the crest's passage, kinetic
+= potential) against what that theory's dissipation, at the heights measured, leaves of it from
+5 m on, and the pressure pairs 1 mm either side of the interface (difference over the local peak
+dynamic pressure, goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
 measured speed against the Darcy-Forchheimer law. ``--breakwater`` runs
 cases/submerged_breakwater.yaml and plots the free surface at WG1 and WG2 (no measured series
 is in ../shared/reference: the plot is ispher's alone) and the pressure pair across the
@@ -110,10 +112,10 @@ def overlays(also):
     return [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in also]
 
 
-def crest_heights(pr, x_bed):
-    """(distance over the bed, crest height) of the gauges ``G<x>`` the crest has passed: its
-    maximum must come at least 0.5 s before the record ends (a gauge the wave has not reached
-    reads only the still level)."""
+def crest_passages(pr, x_bed):
+    """``(distance over the bed, time of the crest, crest height, gauge name)`` of the gauges ``G<x>``
+    the crest has passed: its maximum must come at least 0.5 s before the record ends (a gauge the
+    wave has not reached reads only the still level)."""
     t = pr["t"]
     gauges = sorted((n for n in pr if n.startswith("G")), key=lambda n: float(n[1:]))
     rows = []
@@ -122,8 +124,54 @@ def crest_heights(pr, x_bed):
         k = int(np.nanargmax(pr[n][late]))
         t_k, crest = t[late][k], float(pr[n][late][k])
         if t_k < t[-1] - 0.5 and crest > 0.2 * np.nanmax(pr[gauges[0]]):
-            rows.append((float(n[1:]) - x_bed, crest))
-    return np.asarray(rows)
+            rows.append((float(n[1:]) - x_bed, float(t_k), crest, n))
+    return rows
+
+
+def crest_heights(pr, x_bed):
+    """(distance over the bed, crest height) of the gauges the crest has passed (:func:`crest_passages`)."""
+    return np.asarray([(d, c) for d, _, c, _ in crest_passages(pr, x_bed)])
+
+
+def level_ahead(t, eta, t_crest):
+    """The still level a gauge reads 1.5-2 s before the crest passes it (m)."""
+    return float(np.nanmean(eta[(t > t_crest - 2.0) & (t < t_crest - 1.5)]))
+
+
+def record_energy(t, eta, t_crest, celerity, window=1.0):
+    """``E / (rho g)`` (m^3) of the wave in a gauge's record: ``c int eta'^2 dt`` over ``t_crest +-
+    window``, eta' measured from the level the gauge read 1.5-2 s before the crest (the still water's
+    slow drift taken out). For a solitary wave kinetic = potential energy, so this is its whole
+    energy; ``c int eta^2 dt`` is ``int eta^2 dx`` for a wave of fixed form passing at ``c``. The default
+    window holds 99.9 % of a sech^2 wave with ``kappa c window >= 2.5`` (H/h0 = 0.275, h0 = 0.4 m:
+    2.5)."""
+    level = level_ahead(t, eta, t_crest)
+    w = (t > t_crest - window) & (t < t_crest + window)
+    return float(celerity * np.trapezoid((eta[w] - level) ** 2, t[w]))
+
+
+def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
+    """The wave's energy gauge by gauge against what the bed's dissipation leaves of it: rows of
+    ``(distance, H above the level ahead, E from the record, E of the solitary wave of H, E left by the finite-depth
+    dissipation D(H) at the measured heights from the gauge nearest ``start`` m on)``, energies per
+    ``rho g`` (m^3). The crest's speed is fitted to the crest times of the nine gauges around each."""
+    from ispher.porous.wave_damping import soliton_dissipation, soliton_energy
+
+    rows = crest_passages(pr, x_bed)
+    if len(rows) < 3:
+        return []
+    dist = np.array([r[0] for r in rows])
+    t_c = np.array([r[1] for r in rows])
+    speed = np.array([np.polyfit(t_c[max(0, i - 4):i + 5], dist[max(0, i - 4):i + 5], 1)[0]
+                      for i in range(len(rows))])
+    energy = np.array([record_energy(pr["t"], pr[n], tk, c) for (_, tk, _, n), c in zip(rows, speed)])
+    crest = np.array([h - level_ahead(pr["t"], pr[n], tk) for _, tk, h, n in rows])  # above the level ahead
+    loss = np.array([soliton_dissipation(h, depth=h0, bed_depth=hp, conductivity=kh) for h in crest]) / speed
+    first = int(np.argmin(np.abs(dist - start)))
+    spent = np.concatenate([[0.0], np.cumsum(0.5 * (loss[1:] + loss[:-1]) * np.diff(dist))])
+    left = energy[first] - (spent - spent[first])
+    left[:first] = np.nan
+    return [(d, h, e, soliton_energy(h, h0), lft) for d, h, e, lft in zip(dist, crest, energy, left)]
 
 
 def bed(args):
@@ -167,6 +215,18 @@ def bed(args):
         for d, c, q, th, fd in zip(dist, crest, ratio, theory, finite):
             if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
                 print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {q:.3f} | {th:.3f} | {fd:.3f} |")
+        energy = energy_rows(pr, x_bed, h0=h0, hp=h_p, kh=kh)
+        if energy:
+            print("\n| distance over the bed (m) | wave energy from the gauge's record (J/m) | of a solitary wave of "
+                  "the crest's H | record / solitary | left by the finite-depth dissipation at the measured H | "
+                  "the wave's loss over that dissipation's |\n|---|---|---|---|---|---|")
+            rho_g = case.fluid.density * G  # energies in J/m
+            e0 = next(e for _, _, e, _, lft in energy if lft == lft)
+            for d, h, e, es, lft in energy:
+                if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == energy[-1][0]:
+                    share = (e0 - e) / (e0 - lft) if lft == lft and e0 != lft else np.nan
+                    print(f"| {d:g} | {rho_g * e:.1f} | {rho_g * es:.1f} | {e / es:.3f} | {rho_g * lft:.1f} | "
+                          f"{share:.2f} |")
         ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
         if control:
             ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H(solid-floor control)")

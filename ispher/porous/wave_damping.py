@@ -100,6 +100,13 @@ def packwood_peregrine(x, *, hi: float, h0: float, hp: float, conductivity: floa
     return 1.0 / (1.0 + cs * hi * np.asarray(x, float) / h0 ** 2)
 
 
+def soliton_energy(height: float, depth: float) -> float:
+    """``E / (rho g)`` (m^3) of the solitary wave of ``height`` on ``depth``: ``int eta^2 dx =
+    (4/3) H^2 / kappa``, kinetic and potential energy together (module docstring)."""
+    kappa = math.sqrt(3.0 * height / (4.0 * depth ** 3))
+    return 4.0 * height * height / (3.0 * kappa)
+
+
 def soliton_dissipation(height: float, *, depth: float, bed_depth: float, conductivity: float,
                         long_wave: bool = False) -> float:
     """``D / (rho g)`` (m^3/s) of a solitary wave of ``height`` by eq. (1) over its spectrum;
