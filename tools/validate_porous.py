@@ -153,8 +153,8 @@ def record_energy(t, eta, t_crest, celerity, window=1.0):
 def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     """The wave's energy gauge by gauge against what the bed's dissipation leaves of it: rows of
     ``(distance, H above the level ahead, E from the record, E of the solitary wave of H, E left by the finite-depth
-    dissipation D(H) at the measured heights from the gauge nearest ``start`` m on)``, energies per
-    ``rho g`` (m^3). The crest's speed is fitted to the crest times of the nine gauges around each."""
+    dissipation D(H) at the measured heights from the gauge nearest ``start`` m on, starting from the
+    mean record energy of the gauges within 1 m of it)``, energies per ``rho g`` (m^3). The crest's speed is fitted to the crest times of the nine gauges around each."""
     from ispher.porous.wave_damping import soliton_dissipation, soliton_energy
 
     rows = crest_passages(pr, x_bed)
@@ -169,7 +169,8 @@ def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     loss = np.array([soliton_dissipation(h, depth=h0, bed_depth=hp, conductivity=kh) for h in crest]) / speed
     first = int(np.argmin(np.abs(dist - start)))
     spent = np.concatenate([[0.0], np.cumsum(0.5 * (loss[1:] + loss[:-1]) * np.diff(dist))])
-    left = energy[first] - (spent - spent[first])
+    near = np.abs(dist - dist[first]) <= 1.0 + 1e-9  # the start's energy from the gauges within 1 m (less noise)
+    left = energy[near].mean() - (spent - spent[first])
     left[:first] = np.nan
     return [(d, h, e, soliton_energy(h, h0), lft) for d, h, e, lft in zip(dist, crest, energy, left)]
 
@@ -191,10 +192,11 @@ def bed(args):
     hi = case.waves.paddle.goring.amplitude
     kh = hydraulic_conductivity(zone.permeability, case.fluid.viscosity, G)
     runs = [(out, "ispher")] + overlays(args.also)
-    control = {}
+    control, control_energy = {}, []
     if args.control:  # the same wave over a solid floor (cases/porous_bed_control.yaml), gauge by gauge
-        c_rows = crest_heights(load_run(args.control)["probes"], x_bed)
-        control = {round(d, 6): c for d, c in c_rows}
+        c_probes = load_run(args.control)["probes"]
+        control = {round(d, 6): c for d, c in crest_heights(c_probes, x_bed)}
+        control_energy = np.array([(d, e) for d, _, e, _, _ in energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0)])
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     pair_plot = None  # the first run's pairs against time (thesis fig. 6.4)
@@ -221,12 +223,23 @@ def bed(args):
                   "the crest's H | record / solitary | left by the finite-depth dissipation at the measured H | "
                   "the wave's loss over that dissipation's |\n|---|---|---|---|---|---|")
             rho_g = case.fluid.density * G  # energies in J/m
-            e0 = next(e for _, _, e, _, lft in energy if lft == lft)
+            e0 = next(lft for *_, lft in energy if lft == lft)
             for d, h, e, es, lft in energy:
                 if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == energy[-1][0]:
                     share = (e0 - e) / (e0 - lft) if lft == lft and e0 != lft else np.nan
                     print(f"| {d:g} | {rho_g * e:.1f} | {rho_g * es:.1f} | {e / es:.3f} | {rho_g * lft:.1f} | "
                           f"{share:.2f} |")
+            fit = np.array([(d, e, lft) for d, _, e, _, lft in energy if lft == lft])
+            if len(fit) >= 3:
+                lost, taken = -np.polyfit(fit[:, 0], fit[:, 1], 1)[0], -np.polyfit(fit[:, 0], fit[:, 2], 1)[0]
+                print(f"\nFrom {fit[0, 0]:g} to {fit[-1, 0]:g} m (least squares): the wave loses {rho_g * lost:.2f} J/m "
+                      f"per metre, the dissipation at its heights takes {rho_g * taken:.2f}: {lost / taken:.2f} of it.")
+                same = control_energy[(control_energy[:, 0] >= fit[0, 0]) & (control_energy[:, 0] <= fit[-1, 0])] \
+                    if len(control_energy) else []
+                if len(same) >= 3:
+                    gain = np.polyfit(same[:, 0], same[:, 1], 1)[0]
+                    print(f"Over {same[0, 0]:g}-{same[-1, 0]:g} m the solid-floor control's wave gains {rho_g * gain:.2f} J/m "
+                          f"per metre; the bed's loss over the control's, {(lost + gain) / taken:.2f} of the dissipation.")
         ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
         if control:
             ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H(solid-floor control)")
