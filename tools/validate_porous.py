@@ -152,9 +152,11 @@ def record_energy(t, eta, t_crest, celerity, window=1.0):
 
 def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     """The wave's energy gauge by gauge against what the bed's dissipation leaves of it: rows of
-    ``(distance, H above the level ahead, E from the record, E of the solitary wave of H, E left by the finite-depth
-    dissipation D(H) at the measured heights from the gauge nearest ``start`` m on, starting from the
-    mean record energy of the gauges within 1 m of it)``, energies per ``rho g`` (m^3). The crest's speed is fitted to the crest times of the nine gauges around each."""
+    ``(distance, H above the level ahead, E from the record, E of the solitary wave of H, E left)``,
+    energies per ``rho g`` (m^3). "E left" is the finite-depth dissipation D(H) at the measured
+    heights, integrated from the gauge nearest ``start`` m on and taken from the mean record energy
+    of the gauges within 1 m of it (NaN before it). The crest's speed is fitted to the crest times
+    of the nine gauges around each."""
     from ispher.porous.wave_damping import soliton_dissipation, soliton_energy
 
     rows = crest_passages(pr, x_bed)
@@ -173,6 +175,34 @@ def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     left = energy[near].mean() - (spent - spent[first])
     left[:first] = np.nan
     return [(d, h, e, soliton_energy(h, h0), lft) for d, h, e, lft in zip(dist, crest, energy, left)]
+
+
+def print_energy(energy, control_energy, rho_g):
+    """The table of :func:`energy_rows` in J/m (``rho_g`` = rho g), and the least-squares share of the
+    dissipation the wave pays, also net of the control's own gain (``control_energy``: rows of
+    distance and record energy of the solid-floor run, or empty)."""
+    if not energy:
+        return
+    print("\n| distance over the bed (m) | wave energy from the gauge's record (J/m) | of a solitary wave of "
+          "the crest's H | record / solitary | left by the finite-depth dissipation at the measured H | "
+          "the wave's loss over that dissipation's |\n|---|---|---|---|---|---|")
+    e0 = next(lft for *_, lft in energy if lft == lft)
+    for d, h, e, es, lft in energy:
+        if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == energy[-1][0]:
+            share = (e0 - e) / (e0 - lft) if lft == lft and e0 != lft else np.nan
+            print(f"| {d:g} | {rho_g * e:.1f} | {rho_g * es:.1f} | {e / es:.3f} | {rho_g * lft:.1f} | {share:.2f} |")
+    fit = np.array([(d, e, lft) for d, _, e, _, lft in energy if lft == lft])
+    if len(fit) < 3:
+        return
+    lost, taken = -np.polyfit(fit[:, 0], fit[:, 1], 1)[0], -np.polyfit(fit[:, 0], fit[:, 2], 1)[0]
+    print(f"\nFrom {fit[0, 0]:g} to {fit[-1, 0]:g} m (least squares): the wave loses {rho_g * lost:.2f} J/m "
+          f"per metre, the dissipation at its heights takes {rho_g * taken:.2f}: {lost / taken:.2f} of it.")
+    if len(control_energy):
+        same = control_energy[(control_energy[:, 0] >= fit[0, 0]) & (control_energy[:, 0] <= fit[-1, 0])]
+        if len(same) >= 3:
+            gain = np.polyfit(same[:, 0], same[:, 1], 1)[0]
+            print(f"Over {same[0, 0]:g}-{same[-1, 0]:g} m the solid-floor control's wave gains {rho_g * gain:.2f} "
+                  f"J/m per metre; the bed's loss over the control's, {(lost + gain) / taken:.2f} of the dissipation.")
 
 
 def bed(args):
@@ -217,29 +247,7 @@ def bed(args):
         for d, c, q, th, fd in zip(dist, crest, ratio, theory, finite):
             if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
                 print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {q:.3f} | {th:.3f} | {fd:.3f} |")
-        energy = energy_rows(pr, x_bed, h0=h0, hp=h_p, kh=kh)
-        if energy:
-            print("\n| distance over the bed (m) | wave energy from the gauge's record (J/m) | of a solitary wave of "
-                  "the crest's H | record / solitary | left by the finite-depth dissipation at the measured H | "
-                  "the wave's loss over that dissipation's |\n|---|---|---|---|---|---|")
-            rho_g = case.fluid.density * G  # energies in J/m
-            e0 = next(lft for *_, lft in energy if lft == lft)
-            for d, h, e, es, lft in energy:
-                if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == energy[-1][0]:
-                    share = (e0 - e) / (e0 - lft) if lft == lft and e0 != lft else np.nan
-                    print(f"| {d:g} | {rho_g * e:.1f} | {rho_g * es:.1f} | {e / es:.3f} | {rho_g * lft:.1f} | "
-                          f"{share:.2f} |")
-            fit = np.array([(d, e, lft) for d, _, e, _, lft in energy if lft == lft])
-            if len(fit) >= 3:
-                lost, taken = -np.polyfit(fit[:, 0], fit[:, 1], 1)[0], -np.polyfit(fit[:, 0], fit[:, 2], 1)[0]
-                print(f"\nFrom {fit[0, 0]:g} to {fit[-1, 0]:g} m (least squares): the wave loses {rho_g * lost:.2f} J/m "
-                      f"per metre, the dissipation at its heights takes {rho_g * taken:.2f}: {lost / taken:.2f} of it.")
-                same = control_energy[(control_energy[:, 0] >= fit[0, 0]) & (control_energy[:, 0] <= fit[-1, 0])] \
-                    if len(control_energy) else []
-                if len(same) >= 3:
-                    gain = np.polyfit(same[:, 0], same[:, 1], 1)[0]
-                    print(f"Over {same[0, 0]:g}-{same[-1, 0]:g} m the solid-floor control's wave gains {rho_g * gain:.2f} J/m "
-                          f"per metre; the bed's loss over the control's, {(lost + gain) / taken:.2f} of the dissipation.")
+        print_energy(energy_rows(pr, x_bed, h0=h0, hp=h_p, kh=kh), control_energy, case.fluid.density * G)
         ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
         if control:
             ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H(solid-floor control)")
