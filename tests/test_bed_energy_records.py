@@ -21,6 +21,7 @@ def test_the_energy_records_of_a_wave_that_follows_the_theory_balance_its_dissip
 
     from ispher.porous.properties import hydraulic_conductivity, mcdougal_permeability
     from ispher.porous.wave_damping import soliton_celerity, solitary_attenuation
+    from ispher.waves.solitary import elevation
 
     h0 = hp = 0.4
     hi, x_bed = 0.11, 3.0
@@ -31,9 +32,7 @@ def test_the_energy_records_of_a_wave_that_follows_the_theory_balance_its_dissip
     front = x_bed + 1.0 - c * 3.0 + c * t  # the crest reaches the first gauge at 3 s
     pr = {"t": t}
     for x, ratio in zip(gauges, solitary_attenuation(gauges - x_bed, hi=hi, h0=h0, hp=hp, conductivity=kh)):
-        h = hi * ratio
-        kappa = np.sqrt(3.0 * h / (4.0 * h0 ** 3))
-        pr[f"G{x:g}"] = 0.0005 + h / np.cosh(kappa * (x - front)) ** 2
+        pr[f"G{x:g}"] = 0.0005 + elevation(x - front, amplitude=hi * ratio, depth=h0, crest_x=0.0)
     rows = energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh)
     assert len(rows) == len(gauges)  # every crest passes a gauge before the record ends
     checked = 0

@@ -138,14 +138,13 @@ def level_ahead(t, eta, t_crest):
     return float(np.nanmean(eta[(t > t_crest - 2.0) & (t < t_crest - 1.5)]))
 
 
-def record_energy(t, eta, t_crest, celerity, window=1.0):
+def record_energy(t, eta, t_crest, celerity, level, window=1.0):
     """``E / (rho g)`` (m^3) of the wave in a gauge's record: ``c int eta'^2 dt`` over ``t_crest +-
-    window``, eta' measured from the level the gauge read 1.5-2 s before the crest (the still water's
-    slow drift taken out). For a solitary wave kinetic = potential energy, so this is its whole
+    window``, eta' measured from ``level``, the level the gauge read before the crest
+    (:func:`level_ahead`: the still water's slow drift taken out). For a solitary wave kinetic = potential energy, so this is its whole
     energy; ``c int eta^2 dt`` is ``int eta^2 dx`` for a wave of fixed form passing at ``c``. The default
     window holds 99.9 % of a sech^2 wave with ``kappa c window >= 2.5`` (H/h0 = 0.275, h0 = 0.4 m:
     2.5)."""
-    level = level_ahead(t, eta, t_crest)
     w = (t > t_crest - window) & (t < t_crest + window)
     return float(celerity * np.trapezoid((eta[w] - level) ** 2, t[w]))
 
@@ -166,8 +165,9 @@ def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     t_c = np.array([r[1] for r in rows])
     speed = np.array([np.polyfit(t_c[max(0, i - 4):i + 5], dist[max(0, i - 4):i + 5], 1)[0]
                       for i in range(len(rows))])
-    energy = np.array([record_energy(pr["t"], pr[n], tk, c) for (_, tk, _, n), c in zip(rows, speed)])
-    crest = np.array([h - level_ahead(pr["t"], pr[n], tk) for _, tk, h, n in rows])  # above the level ahead
+    level = [level_ahead(pr["t"], pr[n], tk) for _, tk, _, n in rows]
+    energy = np.array([record_energy(pr["t"], pr[n], tk, c, lv) for (_, tk, _, n), c, lv in zip(rows, speed, level)])
+    crest = np.array([h - lv for (_, _, h, _), lv in zip(rows, level)])  # above the level ahead
     loss = np.array([soliton_dissipation(h, depth=h0, bed_depth=hp, conductivity=kh) for h in crest]) / speed
     first = int(np.argmin(np.abs(dist - start)))
     spent = np.concatenate([[0.0], np.cumsum(0.5 * (loss[1:] + loss[:-1]) * np.diff(dist))])

@@ -54,6 +54,8 @@ import math
 import numpy as np
 from scipy.integrate import quad, solve_ivp
 
+from ispher.waves.solitary import wave_number
+
 G = 9.81
 
 
@@ -103,7 +105,7 @@ def packwood_peregrine(x, *, hi: float, h0: float, hp: float, conductivity: floa
 def soliton_energy(height: float, depth: float) -> float:
     """``E / (rho g)`` (m^3) of the solitary wave of ``height`` on ``depth``: ``int eta^2 dx =
     (4/3) H^2 / kappa``, kinetic and potential energy together (module docstring)."""
-    kappa = math.sqrt(3.0 * height / (4.0 * depth ** 3))
+    kappa = wave_number(height, depth)
     return 4.0 * height * height / (3.0 * kappa)
 
 
@@ -111,7 +113,7 @@ def soliton_dissipation(height: float, *, depth: float, bed_depth: float, conduc
                         long_wave: bool = False) -> float:
     """``D / (rho g)`` (m^3/s) of a solitary wave of ``height`` by eq. (1) over its spectrum;
     ``long_wave`` uses ``K_h hp k^2`` (the thin-bed limit) instead."""
-    kappa = math.sqrt(3.0 * height / (4.0 * depth ** 3))
+    kappa = wave_number(height, depth)
 
     def spectrum(k):
         z = math.pi * k / (2.0 * kappa)
@@ -136,7 +138,7 @@ def solitary_attenuation(x, *, hi: float, h0: float, hp: float, conductivity: fl
 
     def slope(_x, y):
         h = max(float(y[0]), 1e-9)
-        kappa = math.sqrt(3.0 * h / (4.0 * h0 ** 3))
+        kappa = wave_number(h, h0)
         d = soliton_dissipation(h, depth=h0, bed_depth=hp, conductivity=conductivity, long_wave=long_wave)
         return [-d * kappa / (2.0 * h * c0)]
 
