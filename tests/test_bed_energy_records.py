@@ -16,23 +16,36 @@ from conftest import ROOT
 sys.path.insert(0, str(ROOT / "tools"))
 
 
-def test_the_energy_records_of_a_wave_that_follows_the_theory_balance_its_dissipation():
-    from validate_porous import energy_rows
+H0 = HP = 0.4
+HI, X_BED = 0.11, 3.0
 
+
+def decaying_wave_records(t_end=16.0, kh_scale=1.0):
+    """Gauge records (every metre from x = 4 m) of a solitary wave that loses height over the bed as the
+    finite-depth theory says (for ``kh_scale`` times the bed's conductivity: 0 holds H_i), on a level
+    0.5 mm up; and the bed's Darcy conductivity."""
     from ispher.porous.properties import hydraulic_conductivity, mcdougal_permeability
     from ispher.porous.wave_damping import soliton_celerity, solitary_attenuation
     from ispher.waves.solitary import elevation
 
-    h0 = hp = 0.4
-    hi, x_bed = 0.11, 3.0
     kh = hydraulic_conductivity(mcdougal_permeability(0.0055, 0.39), 1e-6, 9.81)
-    c = soliton_celerity(hi, h0)
+    c = soliton_celerity(HI, H0)
     gauges = np.arange(4.0, 31.0)
-    t = np.arange(0.0, 16.0, 0.002)
-    front = x_bed + 1.0 - c * 3.0 + c * t  # the crest reaches the first gauge at 3 s
+    t = np.arange(0.0, t_end, 0.002)
+    front = X_BED + 1.0 - c * 3.0 + c * t  # the crest reaches the first gauge at 3 s
     pr = {"t": t}
-    for x, ratio in zip(gauges, solitary_attenuation(gauges - x_bed, hi=hi, h0=h0, hp=hp, conductivity=kh)):
-        pr[f"G{x:g}"] = 0.0005 + elevation(x - front, amplitude=hi * ratio, depth=h0, crest_x=0.0)
+    heights = (solitary_attenuation(gauges - X_BED, hi=HI, h0=H0, hp=HP, conductivity=kh * kh_scale) if kh_scale
+               else np.ones(len(gauges)))
+    for x, ratio in zip(gauges, heights):
+        pr[f"G{x:g}"] = 0.0005 + elevation(x - front, amplitude=HI * ratio, depth=H0, crest_x=0.0)
+    return pr, gauges, kh
+
+
+def test_the_energy_records_of_a_wave_that_follows_the_theory_balance_its_dissipation():
+    from validate_porous import energy_rows
+
+    pr, gauges, kh = decaying_wave_records()
+    h0, hp, x_bed = H0, HP, X_BED
     rows = energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh)
     assert len(rows) == len(gauges)  # every crest passes a gauge before the record ends
     checked = 0
@@ -43,3 +56,57 @@ def test_the_energy_records_of_a_wave_that_follows_the_theory_balance_its_dissip
             checked += 1
     assert checked >= 20
     assert rows[-1][2] < 0.8 * rows[0][2]  # the wave did lose energy (23 % by 27 m)
+
+
+def test_a_gauge_whose_record_ends_before_the_crest_has_passed_has_no_energy():
+    """A record cut 0.7 s after the last crest (a run's end) would miss the wave's tail and read its
+    energy low; energy_rows gives NaN there and the others as before."""
+    from validate_porous import crest_passages, energy_rows, energy_slopes
+
+    full, _, kh = decaying_wave_records()
+    rows = energy_rows(full, X_BED, h0=H0, hp=HP, kh=kh)
+    t_last = float(np.max([tc for _, tc, _, _ in crest_passages(full, X_BED)]))  # the crest at x = 30 m
+    cut, _, _ = decaying_wave_records(t_end=t_last + 0.7)
+    short = energy_rows(cut, X_BED, h0=H0, hp=HP, kh=kh)
+    assert len(short) == len(rows)  # the crest itself is still read at the last gauge
+    assert short[-1][2] != short[-1][2]  # NaN: its window (crest +- 1 s) runs past the record
+    for (d, _, e, _, _), (d2, _, e2, _, _) in zip(rows[:-2], short[:-2]):
+        assert d == d2 and e2 == pytest.approx(e, rel=1e-9)
+    lo, hi, lost, taken = energy_slopes(short)
+    assert hi < rows[-1][0] and lost == pytest.approx(taken, rel=0.05)  # the cut gauge left out of the rate
+
+
+def _write_probes(folder, pr):
+    folder.mkdir(parents=True)
+    names = list(pr)
+    np.savetxt(folder / "probes.csv", np.column_stack([pr[n] for n in names]), delimiter=",",
+               header=",".join(names), comments="")
+    (folder / "diagnostics.csv").write_text("t,dt\n0,0.001\n")  # what load_run also reads
+    return folder
+
+
+def test_members_of_a_bed_that_follows_the_theory_over_a_control_that_holds_read_the_theorys_loss(tmp_path, capsys):
+    """``--member`` / repeated ``--control``: bed runs whose heights follow the finite-depth theory
+    (scaled by 0.99 and 1.01: two draws) over controls that hold H_i (0.995 and 1.005) read the
+    theory's loss, share 1, within the members' spread, and the energy rates likewise."""
+    from validate_porous import print_members
+
+    pr, gauges, kh = decaying_wave_records()
+    beds, controls = [], []
+    for k, scale in enumerate((0.99, 1.01)):
+        beds.append(_write_probes(tmp_path / f"bed{k}", {n: (v if n == "t" else scale * v) for n, v in pr.items()}))
+    flat, _, _ = decaying_wave_records(kh_scale=0.0)
+    for k, scale in enumerate((0.995, 1.005)):
+        controls.append(_write_probes(tmp_path / f"ctl{k}", {n: (v if n == "t" else scale * v) for n, v in flat.items()}))
+    print_members(beds, controls, X_BED, hi=HI, h0=H0, hp=HP, kh=kh, rho_g=1000.0 * 9.81, control_name="control")
+    out = capsys.readouterr().out
+    rows = [line.split("|") for line in out.splitlines() if line.startswith("| 20 |")]
+    assert rows, out
+    bed, ctl, ratio, theory, share = (cell.strip() for cell in rows[0][2:7])
+    # the members' mean follows the theory; crest heights are read from the gauges' datum, so the
+    # records' level 0.5 mm up adds 0.5 / 110 = 0.45 % of H_i to both
+    assert float(bed.split()[0]) == pytest.approx(float(theory) + 0.0045, abs=2e-3)
+    assert float(ctl.split()[0]) == pytest.approx(1.0045, abs=2e-3)
+    value, se = float(share.split()[0]), float(share.split()[-1])
+    assert value == pytest.approx(1.0, abs=0.02) and 0.0 < se < 0.2  # a 1 % spread is a few per cent of the loss
+    assert "of it" in out and float(out.split("The bed's loss over the control's: ")[1].split()[0]) == pytest.approx(1.0, abs=0.05)

@@ -12,7 +12,9 @@ free-surface profile at t = 0, 0.35, 0.75, 1.15, 1.55, 1.95 s with the laborator
 difference at the data points (at t = 0, whose data are the step's four corners, at the
 gauges), and a plot. ``--bed`` runs cases/porous_bed.yaml and compares
 the crest height H(x) / H_i, and with ``--control DIR`` (a run of cases/porous_bed_control.yaml,
-the same wave over a solid floor) the ratio H_bed / H_solid gauge by gauge, which takes out
+the same wave over a solid floor, or of the bed itself with K_p / 100, ``--set
+porous.zones.0.permeability=1.0246e-10 --set porous.zones.0.cf=1e-9``: the same particles and
+interface with 1 % of the damping) the ratio H_bed / H_control gauge by gauge, which takes out
 what the numerics alone do to the wave, with Packwood & Peregrine (1980) as the thesis reads it
 (FORMULAS.md: H/H_i = 1/(1 + C_s H_i x / h0^2), C_s = 0.4 K_h h_p / (C_0 h0)) and with the same
 energy balance over the bed's and the water's finite depths (ispher.porous.wave_damping), the wave's
@@ -155,7 +157,8 @@ def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     energies per ``rho g`` (m^3). "E left" is the finite-depth dissipation D(H) at the measured
     heights, integrated from the gauge nearest ``start`` m on and taken from the mean record energy
     of the gauges within 1 m of it (NaN before it). The crest's speed is fitted to the crest times
-    of the nine gauges around each."""
+    of the nine gauges around each. A gauge whose record does not hold the crest's whole passage
+    (``record_energy``'s window) has the energy NaN: a cut record reads low."""
     from ispher.porous.wave_damping import soliton_dissipation, soliton_energy
 
     rows = crest_passages(pr, x_bed)
@@ -166,21 +169,39 @@ def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     speed = np.array([np.polyfit(t_c[max(0, i - 4):i + 5], dist[max(0, i - 4):i + 5], 1)[0]
                       for i in range(len(rows))])
     level = [level_ahead(pr["t"], pr[n], tk) for _, tk, _, n in rows]
-    energy = np.array([record_energy(pr["t"], pr[n], tk, c, lv) for (_, tk, _, n), c, lv in zip(rows, speed, level)])
+    t = pr["t"]
+    energy = np.array([record_energy(t, pr[n], tk, c, lv) if t[0] <= tk - 1.0 and tk + 1.0 <= t[-1] else np.nan
+                       for (_, tk, _, n), c, lv in zip(rows, speed, level)])
     crest = np.array([h - lv for (_, _, h, _), lv in zip(rows, level)])  # above the level ahead
     loss = np.array([soliton_dissipation(h, depth=h0, bed_depth=hp, conductivity=kh) for h in crest]) / speed
     first = int(np.argmin(np.abs(dist - start)))
     spent = np.concatenate([[0.0], np.cumsum(0.5 * (loss[1:] + loss[:-1]) * np.diff(dist))])
     near = np.abs(dist - dist[first]) <= 1.0 + 1e-9  # the start's energy from the gauges within 1 m (less noise)
-    left = energy[near].mean() - (spent - spent[first])
+    left = np.nanmean(energy[near]) - (spent - spent[first])
     left[:first] = np.nan
     return [(d, h, e, soliton_energy(h, h0), lft) for d, h, e, lft in zip(dist, crest, energy, left)]
 
 
-def print_energy(energy, control_energy, rho_g):
+def describe_control(folder) -> str:
+    """What the ``--control`` run is, from its resolved case: the wave over a solid floor
+    (cases/porous_bed_control.yaml) or over a bed that hardly lets water through (the shipped
+    case with ``--set porous.zones.0.permeability=...``: the same particles and interface, a
+    fraction of the damping)."""
+    from ispher.case import load_case
+
+    path = Path(folder) / "case.yaml"
+    if not path.exists():
+        return "control"
+    case = load_case(path)
+    if case.porous is None:
+        return "solid-floor control"
+    return f"control bed, K_p = {case.porous.zones[0].permeability:.3g} m2"
+
+
+def print_energy(energy, control_energy, rho_g, control_name="control"):
     """The table of :func:`energy_rows` in J/m (``rho_g`` = rho g), and the least-squares share of the
     dissipation the wave pays, also net of the control's own gain (``control_energy``: rows of
-    distance and record energy of the solid-floor run, or empty)."""
+    distance and record energy of the control run, ``control_name`` (:func:`describe_control`), or empty)."""
     if not energy:
         return
     print("\n| distance over the bed (m) | wave energy from the gauge's record (J/m) | of a solitary wave of "
@@ -188,21 +209,78 @@ def print_energy(energy, control_energy, rho_g):
           "the wave's loss over that dissipation's |\n|---|---|---|---|---|---|")
     e0 = next(lft for *_, lft in energy if lft == lft)
     for d, h, e, es, lft in energy:
-        if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == energy[-1][0]:
+        if e != e:
+            print(f"| {d:g} | (the record ends less than 1 s after the crest) | {rho_g * es:.1f} | | | |")
+        elif d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == energy[-1][0]:
             share = (e0 - e) / (e0 - lft) if lft == lft and e0 != lft else np.nan
             print(f"| {d:g} | {rho_g * e:.1f} | {rho_g * es:.1f} | {e / es:.3f} | {rho_g * lft:.1f} | {share:.2f} |")
-    fit = np.array([(d, e, lft) for d, _, e, _, lft in energy if lft == lft])
-    if len(fit) < 3:
+    slopes = energy_slopes(energy)
+    if slopes is None:
         return
-    lost, taken = -np.polyfit(fit[:, 0], fit[:, 1], 1)[0], -np.polyfit(fit[:, 0], fit[:, 2], 1)[0]
-    print(f"\nFrom {fit[0, 0]:g} to {fit[-1, 0]:g} m (least squares): the wave loses {rho_g * lost:.2f} J/m "
+    lo, hi, lost, taken = slopes
+    print(f"\nFrom {lo:g} to {hi:g} m (least squares): the wave loses {rho_g * lost:.2f} J/m "
           f"per metre, the dissipation at its heights takes {rho_g * taken:.2f}: {lost / taken:.2f} of it.")
     if len(control_energy):
-        same = control_energy[(control_energy[:, 0] >= fit[0, 0]) & (control_energy[:, 0] <= fit[-1, 0])]
+        same = control_energy[(control_energy[:, 0] >= lo) & (control_energy[:, 0] <= hi)]
         if len(same) >= 3:
             gain = np.polyfit(same[:, 0], same[:, 1], 1)[0]
-            print(f"Over {same[0, 0]:g}-{same[-1, 0]:g} m the solid-floor control's wave gains {rho_g * gain:.2f} "
+            print(f"Over {same[0, 0]:g}-{same[-1, 0]:g} m the control's wave ({control_name}) gains {rho_g * gain:.2f} "
                   f"J/m per metre; the bed's loss over the control's, {(lost + gain) / taken:.2f} of the dissipation.")
+
+
+def energy_slopes(energy, upto=np.inf):
+    """``(from, to, lost, taken)``: over the rows of :func:`energy_rows` from its start to ``upto`` m, the
+    least-squares rate (per rho g, m^3 per metre) at which the record energy falls and at which the
+    theory's dissipation takes it; None with fewer than three rows."""
+    fit = np.array([(d, e, lft) for d, _, e, _, lft in energy if lft == lft and e == e and d <= upto + 1e-9])
+    if len(fit) < 3:
+        return None
+    lost, taken = -np.polyfit(fit[:, 0], fit[:, 1], 1)[0], -np.polyfit(fit[:, 0], fit[:, 2], 1)[0]
+    return fit[0, 0], fit[-1, 0], lost, taken
+
+
+def mean_se(values):
+    """Mean and standard error of the members' values (SE NaN for one member)."""
+    v = np.asarray(values, float)
+    return float(v.mean()), (float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else np.nan)
+
+
+def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name):
+    """The bed's runs from several starts (``particles.jitter``) against the control's: crest heights
+    and energy rates as mean +- standard error over the members, the bed over the control with the
+    errors combined, and the share of the finite-depth theory's loss (a single run is one draw: at
+    D0 = 0.02 m members differ by several per cent of H_i, docs/porous.md "Session 27")."""
+    from ispher.porous.wave_damping import solitary_attenuation
+
+    def crests(folder):
+        return {round(d, 6): c / hi for d, c in crest_heights(load_run(folder)["probes"], x_bed)}
+
+    bed_c, ctl_c = [crests(f) for f in beds], [crests(f) for f in controls]
+    common = sorted(set.intersection(*(set(c) for c in bed_c + ctl_c)))
+    print(f"\n### {len(beds)} bed run(s) against {len(controls)} {control_name} run(s): mean +- standard error\n\n"
+          "| distance over the bed (m) | bed H/H_i | control H/H_i | bed / control | linear Darcy, finite depths "
+          "| share of the theory's loss |\n|---|---|---|---|---|---|")
+    for d in common:
+        if d not in (0.5, 5.0, 10.0, 15.0, 17.0, 20.0, 25.0, 30.0, 36.0) and d != common[-1]:
+            continue
+        (mb, sb), (mc, sc) = mean_se([c[d] for c in bed_c]), mean_se([c[d] for c in ctl_c])
+        ratio = mb / mc
+        se = ratio * np.hypot(sb / mb, sc / mc)
+        theory = float(solitary_attenuation(d, hi=hi, h0=h0, hp=hp, conductivity=kh))
+        print(f"| {d:g} | {mb:.3f} +- {sb:.3f} | {mc:.3f} +- {sc:.3f} | {ratio:.3f} +- {se:.3f} | {theory:.3f} | "
+              f"{(1 - ratio) / (1 - theory):.2f} +- {se / (1 - theory):.2f} |")
+    upto = min(common[-1], 1e9) if common else np.inf
+    bed_e = [energy_slopes(energy_rows(load_run(f)["probes"], x_bed, h0=h0, hp=hp, kh=kh), upto) for f in beds]
+    ctl_e = [energy_slopes(energy_rows(load_run(f)["probes"], x_bed, h0=h0, hp=hp, kh=0.0), upto) for f in controls]
+    if any(e is None for e in bed_e + ctl_e):
+        return
+    (ml, sl), (mg, sg) = mean_se([e[2] for e in bed_e]), mean_se([-e[2] for e in ctl_e])
+    taken = float(np.mean([e[3] for e in bed_e]))
+    print(f"\nEnergy from the records over {bed_e[0][0]:g}-{bed_e[0][1]:g} m (J/m per metre): the bed's wave loses "
+          f"{rho_g * ml:.2f} +- {rho_g * sl:.2f} (members: {', '.join(f'{rho_g * e[2]:.2f}' for e in bed_e)}), "
+          f"the control's gains {rho_g * mg:.2f} +- {rho_g * sg:.2f} (members: "
+          f"{', '.join(f'{-rho_g * e[2]:.2f}' for e in ctl_e)}); the theory's dissipation takes {rho_g * taken:.2f}. "
+          f"The bed's loss over the control's: {(ml + mg) / taken:.2f} +- {np.hypot(sl, sg) / taken:.2f} of it.")
 
 
 def bed(args):
@@ -214,7 +292,8 @@ def bed(args):
     case_path = ROOT / "cases" / "porous_bed.yaml"
     if not args.no_run:
         run_case(case_path, out, args.set)
-    case = load_case(case_path, args.set)
+    # the run's own resolved case (its zone's K_p, its D0), or the shipped one with --set if it has none
+    case = load_case(out / "case.yaml") if (out / "case.yaml").exists() else load_case(case_path, args.set)
     zone = case.porous.zones[0]
     x_bed = min(p[0] for p in zone.polygon)
     h_p = max(p[1] for p in zone.polygon)
@@ -222,11 +301,14 @@ def bed(args):
     hi = case.waves.paddle.goring.amplitude
     kh = hydraulic_conductivity(zone.permeability, case.fluid.viscosity, G)
     runs = [(out, "ispher")] + overlays(args.also)
-    control, control_energy = {}, []
-    if args.control:  # the same wave over a solid floor (cases/porous_bed_control.yaml), gauge by gauge
-        c_probes = load_run(args.control)["probes"]
+    control, control_energy, control_name = {}, [], ""
+    if args.control:  # the same wave over a solid floor or a bed that hardly lets water through, gauge by gauge
+        c_probes = load_run(args.control[0])["probes"]
+        names = sorted({describe_control(c) for c in args.control})
+        control_name = names[0] if len(names) == 1 else "controls: " + "; ".join(names)
         control = {round(d, 6): c for d, c in crest_heights(c_probes, x_bed)}
-        control_energy = np.array([(d, e) for d, _, e, _, _ in energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0)])
+        control_energy = np.array([(d, e) for d, _, e, _, _ in energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0)
+                                   if e == e])
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     pair_plot = None  # the first run's pairs against time (thesis fig. 6.4)
@@ -242,15 +324,16 @@ def bed(args):
         finite = solitary_attenuation(dist, hi=hi, h0=h0, hp=h_p, conductivity=kh)
         print(f"H_i = {hi} m (paddle target); crest at the first gauge (x = {dist[0] + x_bed:g} m): {crest[0]:.4f} m")
         ratio = np.array([c / control.get(round(d, 6), np.nan) for d, c in zip(dist, crest)])
-        print("\n| distance over the bed (m) | H/H_i | H/H(first gauge) | H / H(solid-floor control) | "
+        print(f"\n| distance over the bed (m) | H/H_i | H/H(first gauge) | H / H({control_name or 'control'}) | "
               "Packwood & Peregrine | linear Darcy, finite depths |\n|---|---|---|---|---|---|")
         for d, c, q, th, fd in zip(dist, crest, ratio, theory, finite):
             if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
                 print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {q:.3f} | {th:.3f} | {fd:.3f} |")
-        print_energy(energy_rows(pr, x_bed, h0=h0, hp=h_p, kh=kh), control_energy, case.fluid.density * G)
+        print_energy(energy_rows(pr, x_bed, h0=h0, hp=h_p, kh=kh), control_energy, case.fluid.density * G,
+                     control_name)
         ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
         if control:
-            ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H(solid-floor control)")
+            ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H({control_name})")
         pairs = [x for x in (10, 15, 20) if f"P{x}_above" in pr]
         if pairs:
             print("\n| x (m) | peak dynamic pressure above / below (Pa) | peak difference / peak | largest "
@@ -273,6 +356,9 @@ def bed(args):
             pax.plot(t, b, lw=0.8, label=f"x = {x} m, y = -1 mm (bed)")
             pax.plot(t, a - b, lw=0.8, color="k", label="above - below")
             pax.set_ylabel("dynamic P (Pa)")
+    if args.control and (args.member or len(args.control) > 1):
+        print_members([out] + args.member, args.control, x_bed, hi=hi, h0=h0, hp=h_p, kh=kh,
+                      rho_g=case.fluid.density * G, control_name=control_name)
     if pair_plot is not None:
         save_figure(pair_plot[0], pair_plot[1][:, 0], args.fig_dir or out, "porous_bed_pressure_pairs.png",
                     title=f"pressure pairs 1 mm either side of the interface ({runs[0][1]}, "
@@ -290,7 +376,7 @@ def bed(args):
     if control:
         cd = np.array(sorted(control))
         ax.plot(cd, np.array([control[d] for d in cd]) / hi, "x:", ms=3, color="grey",
-                label="solid-floor control: H/H_i")
+                label=f"{control_name}: H/H_i")
     ax.set_ylim(0, 1.25)
     save_figure(fig, ax, args.fig_dir or out, "porous_bed_attenuation.png",
                 title="solitary wave over a porous bed: crest height against distance",
@@ -403,9 +489,14 @@ def main():
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--no-run", action="store_true")
     ap.add_argument("--fig-dir", default=None)
-    ap.add_argument("--control", default=None,
-                    help="--bed: the run folder of cases/porous_bed_control.yaml (solid floor); its crest "
-                         "heights divide the bed's, gauge by gauge")
+    ap.add_argument("--control", action="append", default=[],
+                    help="--bed: the run folder of cases/porous_bed_control.yaml (solid floor), or of the bed "
+                         "with a low permeability (--set porous.zones.0.permeability=...); its crest heights "
+                         "divide the bed's, gauge by gauge. Repeat it for runs from other starts "
+                         "(particles.jitter_seed): the first divides the single-run tables, all enter the mean")
+    ap.add_argument("--member", action="append", default=[],
+                    help="--bed: another run of the bed from another start (particles.jitter_seed); with --control, "
+                         "the bed's and the control's runs are compared as mean +- standard error")
     ap.add_argument("--also", action="append", default=[],
                     help="--bed, --breakwater: another run folder to overlay, DIR or DIR=LABEL (e.g. averaging "
                          "none, or another D0)")
