@@ -269,7 +269,7 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name)
         theory = float(solitary_attenuation(d, hi=hi, h0=h0, hp=hp, conductivity=kh))
         print(f"| {d:g} | {mb:.3f} +- {sb:.3f} | {mc:.3f} +- {sc:.3f} | {ratio:.3f} +- {se:.3f} | {theory:.3f} | "
               f"{(1 - ratio) / (1 - theory):.2f} +- {se / (1 - theory):.2f} |")
-    upto = min(common[-1], 1e9) if common else np.inf
+    upto = common[-1] if common else np.inf
     bed_e = [energy_slopes(energy_rows(load_run(f)["probes"], x_bed, h0=h0, hp=hp, kh=kh), upto) for f in beds]
     ctl_e = [energy_slopes(energy_rows(load_run(f)["probes"], x_bed, h0=h0, hp=hp, kh=0.0), upto) for f in controls]
     if any(e is None for e in bed_e + ctl_e):
