@@ -146,7 +146,9 @@ def record_energy(t, eta, t_crest, celerity, level, window=1.0):
     (:func:`level_ahead`: the still water's slow drift taken out). For a solitary wave kinetic = potential energy, so this is its whole
     energy; ``c int eta^2 dt`` is ``int eta^2 dx`` for a wave of fixed form passing at ``c``. The default
     window holds 99.9 % of a sech^2 wave with ``kappa c window >= 2.5`` (H/h0 = 0.275, h0 = 0.4 m:
-    2.5)."""
+    2.5). NaN when the record does not hold the whole window (a record cut by the run's end reads low)."""
+    if t_crest - window < t[0] or t_crest + window > t[-1]:
+        return np.nan
     w = (t > t_crest - window) & (t < t_crest + window)
     return float(celerity * np.trapezoid((eta[w] - level) ** 2, t[w]))
 
@@ -158,7 +160,7 @@ def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     heights, integrated from the gauge nearest ``start`` m on and taken from the mean record energy
     of the gauges within 1 m of it (NaN before it). The crest's speed is fitted to the crest times
     of the nine gauges around each. A gauge whose record does not hold the crest's whole passage
-    (``record_energy``'s window) has the energy NaN: a cut record reads low."""
+    has the energy NaN (:func:`record_energy`)."""
     from ispher.porous.wave_damping import soliton_dissipation, soliton_energy
 
     rows = crest_passages(pr, x_bed)
@@ -168,10 +170,9 @@ def energy_rows(pr, x_bed, *, h0, hp, kh, start=5.0):
     t_c = np.array([r[1] for r in rows])
     speed = np.array([np.polyfit(t_c[max(0, i - 4):i + 5], dist[max(0, i - 4):i + 5], 1)[0]
                       for i in range(len(rows))])
-    level = [level_ahead(pr["t"], pr[n], tk) for _, tk, _, n in rows]
     t = pr["t"]
-    energy = np.array([record_energy(t, pr[n], tk, c, lv) if t[0] <= tk - 1.0 and tk + 1.0 <= t[-1] else np.nan
-                       for (_, tk, _, n), c, lv in zip(rows, speed, level)])
+    level = [level_ahead(t, pr[n], tk) for _, tk, _, n in rows]
+    energy = np.array([record_energy(t, pr[n], tk, c, lv) for (_, tk, _, n), c, lv in zip(rows, speed, level)])
     crest = np.array([h - lv for (_, _, h, _), lv in zip(rows, level)])  # above the level ahead
     loss = np.array([soliton_dissipation(h, depth=h0, bed_depth=hp, conductivity=kh) for h in crest]) / speed
     first = int(np.argmin(np.abs(dist - start)))
@@ -200,8 +201,8 @@ def describe_control(folder) -> str:
 
 def print_energy(energy, control_energy, rho_g, control_name="control"):
     """The table of :func:`energy_rows` in J/m (``rho_g`` = rho g), and the least-squares share of the
-    dissipation the wave pays, also net of the control's own gain (``control_energy``: rows of
-    distance and record energy of the control run, ``control_name`` (:func:`describe_control`), or empty)."""
+    dissipation the wave pays, also net of the control's own gain (``control_energy``: the control
+    run's :func:`energy_rows`, ``control_name`` (:func:`describe_control`), or empty)."""
     if not energy:
         return
     print("\n| distance over the bed (m) | wave energy from the gauge's record (J/m) | of a solitary wave of "
@@ -220,12 +221,11 @@ def print_energy(energy, control_energy, rho_g, control_name="control"):
     lo, hi, lost, taken = slopes
     print(f"\nFrom {lo:g} to {hi:g} m (least squares): the wave loses {rho_g * lost:.2f} J/m "
           f"per metre, the dissipation at its heights takes {rho_g * taken:.2f}: {lost / taken:.2f} of it.")
-    if len(control_energy):
-        same = control_energy[(control_energy[:, 0] >= lo) & (control_energy[:, 0] <= hi)]
-        if len(same) >= 3:
-            gain = np.polyfit(same[:, 0], same[:, 1], 1)[0]
-            print(f"Over {same[0, 0]:g}-{same[-1, 0]:g} m the control's wave ({control_name}) gains {rho_g * gain:.2f} "
-                  f"J/m per metre; the bed's loss over the control's, {(lost + gain) / taken:.2f} of the dissipation.")
+    control = energy_slopes(control_energy, hi) if control_energy else None
+    if control is not None:
+        gain = -control[2]
+        print(f"Over {control[0]:g}-{control[1]:g} m the control's wave ({control_name}) gains {rho_g * gain:.2f} "
+              f"J/m per metre; the bed's loss over the control's, {(lost + gain) / taken:.2f} of the dissipation.")
 
 
 def energy_slopes(energy, upto=np.inf):
@@ -252,10 +252,12 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name)
     D0 = 0.02 m members differ by several per cent of H_i, docs/porous.md "Session 27")."""
     from ispher.porous.wave_damping import solitary_attenuation
 
-    def crests(folder):
-        return {round(d, 6): c / hi for d, c in crest_heights(load_run(folder)["probes"], x_bed)}
+    bed_pr, ctl_pr = [load_run(f)["probes"] for f in beds], [load_run(f)["probes"] for f in controls]
 
-    bed_c, ctl_c = [crests(f) for f in beds], [crests(f) for f in controls]
+    def crests(pr):
+        return {round(d, 6): c / hi for d, c in crest_heights(pr, x_bed)}
+
+    bed_c, ctl_c = [crests(pr) for pr in bed_pr], [crests(pr) for pr in ctl_pr]
     common = sorted(set.intersection(*(set(c) for c in bed_c + ctl_c)))
     print(f"\n### {len(beds)} bed run(s) against {len(controls)} {control_name} run(s): mean +- standard error\n\n"
           "| distance over the bed (m) | bed H/H_i | control H/H_i | bed / control | linear Darcy, finite depths "
@@ -270,8 +272,8 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name)
         print(f"| {d:g} | {mb:.3f} +- {sb:.3f} | {mc:.3f} +- {sc:.3f} | {ratio:.3f} +- {se:.3f} | {theory:.3f} | "
               f"{(1 - ratio) / (1 - theory):.2f} +- {se / (1 - theory):.2f} |")
     upto = common[-1] if common else np.inf
-    bed_e = [energy_slopes(energy_rows(load_run(f)["probes"], x_bed, h0=h0, hp=hp, kh=kh), upto) for f in beds]
-    ctl_e = [energy_slopes(energy_rows(load_run(f)["probes"], x_bed, h0=h0, hp=hp, kh=0.0), upto) for f in controls]
+    bed_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh), upto) for pr in bed_pr]
+    ctl_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=0.0), upto) for pr in ctl_pr]
     if any(e is None for e in bed_e + ctl_e):
         return
     (ml, sl), (mg, sg) = mean_se([e[2] for e in bed_e]), mean_se([-e[2] for e in ctl_e])
@@ -307,8 +309,7 @@ def bed(args):
         names = sorted({describe_control(c) for c in args.control})
         control_name = names[0] if len(names) == 1 else "controls: " + "; ".join(names)
         control = {round(d, 6): c for d, c in crest_heights(c_probes, x_bed)}
-        control_energy = np.array([(d, e) for d, _, e, _, _ in energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0)
-                                   if e == e])
+        control_energy = energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     pair_plot = None  # the first run's pairs against time (thesis fig. 6.4)
