@@ -45,8 +45,7 @@ def test_the_energy_records_of_a_wave_that_follows_the_theory_balance_its_dissip
     from validate_porous import energy_rows
 
     pr, gauges, kh = decaying_wave_records()
-    h0, hp, x_bed = H0, HP, X_BED
-    rows = energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh)
+    rows = energy_rows(pr, X_BED, h0=H0, hp=HP, kh=kh)
     assert len(rows) == len(gauges)  # every crest passes a gauge before the record ends
     checked = 0
     for dist, height, energy, solitary, left in rows:
@@ -91,7 +90,7 @@ def test_members_of_a_bed_that_follows_the_theory_over_a_control_that_holds_read
     theory's loss, share 1, within the members' spread, and the energy rates likewise."""
     from validate_porous import print_members
 
-    pr, gauges, kh = decaying_wave_records()
+    pr, _, kh = decaying_wave_records()
     beds, controls = [], []
     for k, scale in enumerate((0.99, 1.01)):
         beds.append(_write_probes(tmp_path / f"bed{k}", {n: (v if n == "t" else scale * v) for n, v in pr.items()}))
