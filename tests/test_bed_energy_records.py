@@ -84,12 +84,9 @@ def _write_probes(folder, pr):
     return folder
 
 
-def test_members_of_a_bed_that_follows_the_theory_over_a_control_that_holds_read_the_theorys_loss(tmp_path, capsys):
-    """``--member`` / repeated ``--control``: bed runs whose heights follow the finite-depth theory
-    (scaled by 0.99 and 1.01: two draws) over controls that hold H_i (0.995 and 1.005) read the
-    theory's loss, share 1, within the members' spread, and the energy rates likewise."""
-    from validate_porous import print_members
-
+def _members(tmp_path):
+    """Two bed runs that follow the theory (scaled by 0.99 and 1.01) and two controls that hold H_i (0.995,
+    1.005), as run folders; and the bed's conductivity."""
     pr, _, kh = decaying_wave_records()
     beds, controls = [], []
     for k, scale in enumerate((0.99, 1.01)):
@@ -97,6 +94,16 @@ def test_members_of_a_bed_that_follows_the_theory_over_a_control_that_holds_read
     flat, _, _ = decaying_wave_records(kh_scale=0.0)
     for k, scale in enumerate((0.995, 1.005)):
         controls.append(_write_probes(tmp_path / f"ctl{k}", {n: (v if n == "t" else scale * v) for n, v in flat.items()}))
+    return beds, controls, kh
+
+
+def test_members_of_a_bed_that_follows_the_theory_over_a_control_that_holds_read_the_theorys_loss(tmp_path, capsys):
+    """``--member`` / repeated ``--control``: bed runs whose heights follow the finite-depth theory
+    (scaled by 0.99 and 1.01: two draws) over controls that hold H_i (0.995 and 1.005) read the
+    theory's loss, share 1, within the members' spread, and the energy rates likewise."""
+    from validate_porous import print_members
+
+    beds, controls, kh = _members(tmp_path)
     print_members(beds, controls, X_BED, hi=HI, h0=H0, hp=HP, kh=kh, rho_g=1000.0 * 9.81, control_name="control")
     out = capsys.readouterr().out
     rows = [line.split("|") for line in out.splitlines() if line.startswith("| 20 |")]
@@ -109,3 +116,18 @@ def test_members_of_a_bed_that_follows_the_theory_over_a_control_that_holds_read
     value, se = float(share.split()[0]), float(share.split()[-1])
     assert value == pytest.approx(1.0, abs=0.02) and 0.0 < se < 0.2  # a 1 % spread is a few per cent of the loss
     assert "of it" in out and float(out.split("The bed's loss over the control's: ")[1].split()[0]) == pytest.approx(1.0, abs=0.05)
+
+
+def test_the_members_table_prints_the_distances_asked_for_and_counts_energy_from_the_start_given(tmp_path, capsys):
+    """``--at`` and ``--energy-from`` (a short bed): the table has the rows asked for and the last common
+    gauge, no others; the energy rates start at the distance given and still read the theory's loss."""
+    from validate_porous import print_members
+
+    beds, controls, kh = _members(tmp_path)
+    print_members(beds, controls, X_BED, hi=HI, h0=H0, hp=HP, kh=kh, rho_g=1000.0 * 9.81, control_name="control",
+                  at=(2.0, 7.0), start=2.0)
+    out = capsys.readouterr().out
+    rows = [line.split("|")[1].strip() for line in out.splitlines() if line.startswith("| ") and "---" not in line]
+    assert rows[1:] == ["2", "7", "27"], out  # after the header; the last gauge the crest passed is x = 30 m
+    assert "over 2-27 m" in out
+    assert float(out.split("The bed's loss over the control's: ")[1].split()[0]) == pytest.approx(1.0, abs=0.05)

@@ -3,6 +3,7 @@ the Darcy-Forchheimer column.
 
     python tools/validate_porous.py --liu  [--out out/porous_liu] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_porous.py --bed  [--out out/porous_bed] [--set ...] [--no-run]
+                                    [--control DIR ...] [--member DIR ...] [--at 1,2,5] [--energy-from 5]
     python tools/validate_porous.py --darcy [--set KEY=VALUE ...]
     python tools/validate_porous.py --breakwater [--out out/porous_breakwater] [--set ...] [--no-run]
 
@@ -46,6 +47,8 @@ from _refdata import load_run, particle_frames, pyplot, run_case, save_figure  #
 LIU = ROOT.parent / "shared" / "reference" / "liu1999_porous_dambreak_olaflow"
 LIU_TIMES = {"b1": 0.0, "b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
 G = 9.81
+# --bed: the distances over the bed (m) whose gauges the tables print (the last gauge is printed too); --at changes them
+TABLE_DISTANCES = (0.5, 5.0, 10.0, 15.0, 17.0, 20.0, 25.0, 30.0, 33.0, 36.0)
 
 
 def status_line(s: dict) -> str:
@@ -199,10 +202,11 @@ def describe_control(folder) -> str:
     return f"control bed, K_p = {case.porous.zones[0].permeability:.3g} m2"
 
 
-def print_energy(energy, control_energy, rho_g, control_name="control"):
-    """The table of :func:`energy_rows` in J/m (``rho_g`` = rho g), and the least-squares share of the
-    dissipation the wave pays, also net of the control's own gain (``control_energy``: the control
-    run's :func:`energy_rows`, ``control_name`` (:func:`describe_control`), or empty)."""
+def print_energy(energy, control_energy, rho_g, control_name="control", at=TABLE_DISTANCES):
+    """The table of :func:`energy_rows` in J/m (``rho_g`` = rho g) at the distances ``at`` and the last
+    gauge, and the least-squares share of the dissipation the wave pays, also net of the control's own
+    gain (``control_energy``: the control run's :func:`energy_rows`, ``control_name``
+    (:func:`describe_control`), or empty)."""
     if not energy:
         return
     print("\n| distance over the bed (m) | wave energy from the gauge's record (J/m) | of a solitary wave of "
@@ -212,7 +216,7 @@ def print_energy(energy, control_energy, rho_g, control_name="control"):
     for d, h, e, es, lft in energy:
         if e != e:
             print(f"| {d:g} | (the record ends less than 1 s after the crest) | {rho_g * es:.1f} | | | |")
-        elif d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == energy[-1][0]:
+        elif d in at or d == energy[-1][0]:
             share = (e0 - e) / (e0 - lft) if lft == lft and e0 != lft else np.nan
             print(f"| {d:g} | {rho_g * e:.1f} | {rho_g * es:.1f} | {e / es:.3f} | {rho_g * lft:.1f} | {share:.2f} |")
     slopes = energy_slopes(energy)
@@ -245,9 +249,10 @@ def mean_se(values):
     return float(v.mean()), (float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else np.nan)
 
 
-def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name):
+def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name, at=TABLE_DISTANCES, start=5.0):
     """The bed's runs from several starts (``particles.jitter``) against the control's: crest heights
-    and energy rates as mean +- standard error over the members, the bed over the control with the
+    (at the distances ``at`` and the last common gauge) and energy rates (from ``start`` m on,
+    :func:`energy_rows`) as mean +- standard error over the members, the bed over the control with the
     errors combined, and the share of the finite-depth theory's loss (a single run is one draw: at
     D0 = 0.02 m members differ by several per cent of H_i, docs/porous.md "Session 27")."""
     from ispher.porous.wave_damping import solitary_attenuation
@@ -263,7 +268,7 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name)
           "| distance over the bed (m) | bed H/H_i | control H/H_i | bed / control | linear Darcy, finite depths "
           "| share of the theory's loss |\n|---|---|---|---|---|---|")
     for d in common:
-        if d not in (0.5, 5.0, 10.0, 15.0, 17.0, 20.0, 25.0, 30.0, 36.0) and d != common[-1]:
+        if d not in at and d != common[-1]:
             continue
         (mb, sb), (mc, sc) = mean_se([c[d] for c in bed_c]), mean_se([c[d] for c in ctl_c])
         ratio = mb / mc
@@ -272,8 +277,8 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name)
         print(f"| {d:g} | {mb:.3f} +- {sb:.3f} | {mc:.3f} +- {sc:.3f} | {ratio:.3f} +- {se:.3f} | {theory:.3f} | "
               f"{(1 - ratio) / (1 - theory):.2f} +- {se / (1 - theory):.2f} |")
     upto = common[-1] if common else np.inf
-    bed_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh), upto) for pr in bed_pr]
-    ctl_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=0.0), upto) for pr in ctl_pr]
+    bed_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh, start=start), upto) for pr in bed_pr]
+    ctl_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=0.0, start=start), upto) for pr in ctl_pr]
     if any(e is None for e in bed_e + ctl_e):
         return
     (ml, sl), (mg, sg) = mean_se([e[2] for e in bed_e]), mean_se([-e[2] for e in ctl_e])
@@ -309,7 +314,7 @@ def bed(args):
         names = sorted({describe_control(c) for c in args.control})
         control_name = names[0] if len(names) == 1 else "controls: " + "; ".join(names)
         control = {round(d, 6): c for d, c in crest_heights(c_probes, x_bed)}
-        control_energy = energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0)
+        control_energy = energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0, start=args.energy_from)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     pair_plot = None  # the first run's pairs against time (thesis fig. 6.4)
@@ -328,10 +333,10 @@ def bed(args):
         print(f"\n| distance over the bed (m) | H/H_i | H/H(first gauge) | H / H({control_name or 'control'}) | "
               "Packwood & Peregrine | linear Darcy, finite depths |\n|---|---|---|---|---|---|")
         for d, c, q, th, fd in zip(dist, crest, ratio, theory, finite):
-            if d in (0.5, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0, 33.0, 36.0) or d == dist[-1]:
+            if d in args.at or d == dist[-1]:
                 print(f"| {d:g} | {c / hi:.3f} | {c / crest[0]:.3f} | {q:.3f} | {th:.3f} | {fd:.3f} |")
-        print_energy(energy_rows(pr, x_bed, h0=h0, hp=h_p, kh=kh), control_energy, case.fluid.density * G,
-                     control_name)
+        print_energy(energy_rows(pr, x_bed, h0=h0, hp=h_p, kh=kh, start=args.energy_from), control_energy,
+                     case.fluid.density * G, control_name, args.at)
         ax.plot(dist, crest / hi, "o-", ms=3, label=f"{label}: H/H_i")
         if control:
             ax.plot(dist, ratio, "s-", ms=3, label=f"{label}: H / H({control_name})")
@@ -359,7 +364,8 @@ def bed(args):
             pax.set_ylabel("dynamic P (Pa)")
     if args.control and (args.member or len(args.control) > 1):
         print_members([out] + args.member, args.control, x_bed, hi=hi, h0=h0, hp=h_p, kh=kh,
-                      rho_g=case.fluid.density * G, control_name=control_name)
+                      rho_g=case.fluid.density * G, control_name=control_name, at=args.at,
+                      start=args.energy_from)
     if pair_plot is not None:
         save_figure(pair_plot[0], pair_plot[1][:, 0], args.fig_dir or out, "porous_bed_pressure_pairs.png",
                     title=f"pressure pairs 1 mm either side of the interface ({runs[0][1]}, "
@@ -479,6 +485,14 @@ def darcy(args):
               f"{ratio.min():.4f} ... {ratio.max():.4f} (mean {ratio.mean():.4f}); speed {late[-1, 1]:.4f} m/s")
 
 
+def distances(text: str) -> tuple:
+    """``--at``'s comma list of distances (m)."""
+    try:
+        return tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected distances in metres, a comma list such as 1,2.5,5")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     what = ap.add_mutually_exclusive_group(required=True)
@@ -501,6 +515,13 @@ def main():
     ap.add_argument("--also", action="append", default=[],
                     help="--bed, --breakwater: another run folder to overlay, DIR or DIR=LABEL (e.g. averaging "
                          "none, or another D0)")
+    ap.add_argument("--at", type=distances, default=TABLE_DISTANCES,
+                    help="--bed: the distances over the bed (m) the tables print, a comma list (default "
+                         f"{','.join(f'{d:g}' for d in TABLE_DISTANCES)}; the last gauge is always printed)")
+    ap.add_argument("--energy-from", type=float, default=5.0,
+                    help="--bed: the distance over the bed (m) from which the energy the theory's dissipation "
+                         "leaves, and the energy rates, are counted (default 5: past the paddle's transients "
+                         "in the shipped tank; a shorter bed needs less)")
     args = ap.parse_args()
     (liu if args.liu else bed if args.bed else breakwater if args.breakwater else darcy)(args)
 
