@@ -131,3 +131,24 @@ def test_the_members_table_prints_the_distances_asked_for_and_counts_energy_from
     assert rows[1:] == ["2", "7", "27"], out  # after the header; the last gauge the crest passed is x = 30 m
     assert "over 2-27 m" in out
     assert float(out.split("The bed's loss over the control's: ")[1].split()[0]) == pytest.approx(1.0, abs=0.05)
+
+
+def test_the_share_by_slope_reads_one_for_beds_that_follow_the_theory_and_a_half_for_half_its_conductivity():
+    """slope_shares: beds that follow the finite-depth theory at any constant scale (0.99, 1.01: a draw's
+    offset does not enter a slope) read 1; a bed with half the conductivity reads about a half (the loss is
+    nearly linear in K_h at these heights)."""
+    from validate_porous import crest_heights, slope_shares
+
+    def crests(pr, scale=1.0):
+        return {round(d, 6): scale * c / HI for d, c in crest_heights(pr, X_BED)}
+
+    pr, _, kh = decaying_wave_records()
+    half, _, _ = decaying_wave_records(kh_scale=0.5)
+    flat, _, _ = decaying_wave_records(kh_scale=0.0)
+    beds = [crests(pr, 0.99), crests(pr, 1.01), crests(half)]
+    controls = [crests(flat, 0.995), crests(flat, 1.005)]
+    common = sorted(set.intersection(*(set(c) for c in beds + controls)))
+    shares = slope_shares(beds, controls, common, hi=HI, h0=H0, hp=HP, kh=kh)
+    # 0.995: crest heights are read from the gauges' datum, and the records' level 0.5 mm up flattens them
+    assert shares[0] == pytest.approx(1.0, abs=0.01) and shares[1] == pytest.approx(shares[0], abs=1e-9)
+    assert shares[2] == pytest.approx(0.5, abs=0.03)  # 0.512

@@ -3,7 +3,7 @@ the Darcy-Forchheimer column.
 
     python tools/validate_porous.py --liu  [--out out/porous_liu] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_porous.py --bed  [--out out/porous_bed] [--set ...] [--no-run]
-                                    [--control DIR ...] [--member DIR ...] [--at 1,2,5] [--energy-from 5]
+                                    [--control DIR ...] [--member DIR ...] [--at 1,2,5] [--energy-from 5] [--upto 17]
     python tools/validate_porous.py --darcy [--set KEY=VALUE ...]
     python tools/validate_porous.py --breakwater [--out out/porous_breakwater] [--set ...] [--no-run]
 
@@ -249,10 +249,26 @@ def mean_se(values):
     return float(v.mean()), (float(v.std(ddof=1) / np.sqrt(len(v))) if len(v) > 1 else np.nan)
 
 
-def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name, at=TABLE_DISTANCES, start=5.0):
+def slope_shares(bed_crests, control_crests, distances, *, hi, h0, hp, kh):
+    """Each bed run's share of the finite-depth theory's loss by slope: the least-squares slope of
+    ln(H_bed / mean H_control) against distance over ``distances`` (the gauges every run passed), over the
+    same slope of ln(theory). One number per bed run from every gauge, so less noisy than the ratio at one
+    gauge; ``bed_crests`` and ``control_crests`` are per run ``{distance: H / H_i}``."""
+    from ispher.porous.wave_damping import solitary_attenuation
+
+    d = np.asarray(distances, float)
+    control = np.array([np.mean([c[x] for c in control_crests]) for x in distances])
+    theory = np.polyfit(d, np.log(solitary_attenuation(d, hi=hi, h0=h0, hp=hp, conductivity=kh)), 1)[0]
+    return [float(np.polyfit(d, np.log(np.array([b[x] for x in distances]) / control), 1)[0] / theory)
+            for b in bed_crests]
+
+
+def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name, at=TABLE_DISTANCES, start=5.0,
+                  upto=np.inf):
     """The bed's runs from several starts (``particles.jitter``) against the control's: crest heights
-    (at the distances ``at`` and the last common gauge) and energy rates (from ``start`` m on,
-    :func:`energy_rows`) as mean +- standard error over the members, the bed over the control with the
+    (at the distances ``at`` and the last common gauge up to ``upto`` m), their share of the theory's loss
+    by slope (:func:`slope_shares`) and energy rates (from ``start`` m on, :func:`energy_rows`) as mean +-
+    standard error over the members, the bed over the control with the
     errors combined, and the share of the finite-depth theory's loss (a single run is one draw: at
     D0 = 0.02 m members differ by several per cent of H_i, docs/porous.md "Session 27")."""
     from ispher.porous.wave_damping import solitary_attenuation
@@ -263,7 +279,7 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name,
         return {round(d, 6): c / hi for d, c in crest_heights(pr, x_bed)}
 
     bed_c, ctl_c = [crests(pr) for pr in bed_pr], [crests(pr) for pr in ctl_pr]
-    common = sorted(set.intersection(*(set(c) for c in bed_c + ctl_c)))
+    common = sorted(d for d in set.intersection(*(set(c) for c in bed_c + ctl_c)) if d <= upto + 1e-9)
     print(f"\n### {len(beds)} bed run(s) against {len(controls)} {control_name} run(s): mean +- standard error\n\n"
           "| distance over the bed (m) | bed H/H_i | control H/H_i | bed / control | linear Darcy, finite depths "
           "| share of the theory's loss |\n|---|---|---|---|---|---|")
@@ -276,6 +292,12 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name,
         theory = float(solitary_attenuation(d, hi=hi, h0=h0, hp=hp, conductivity=kh))
         print(f"| {d:g} | {mb:.3f} +- {sb:.3f} | {mc:.3f} +- {sc:.3f} | {ratio:.3f} +- {se:.3f} | {theory:.3f} | "
               f"{(1 - ratio) / (1 - theory):.2f} +- {se / (1 - theory):.2f} |")
+    if len(common) >= 3:
+        shares = slope_shares(bed_c, ctl_c, common, hi=hi, h0=h0, hp=hp, kh=kh)
+        m, se = mean_se(shares)
+        print(f"\nBy the least-squares slope of ln(bed / control) over {common[0]:g}-{common[-1]:g} m ({len(common)} "
+              f"gauges), against the theory's: each bed over the controls' mean takes "
+              f"{', '.join(f'{v:.2f}' for v in shares)} of the theory's loss; {m:.2f} +- {se:.2f}.")
     upto = common[-1] if common else np.inf
     bed_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh, start=start), upto) for pr in bed_pr]
     ctl_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=0.0, start=start), upto) for pr in ctl_pr]
@@ -365,7 +387,7 @@ def bed(args):
     if args.control and (args.member or len(args.control) > 1):
         print_members([out] + args.member, args.control, x_bed, hi=hi, h0=h0, hp=h_p, kh=kh,
                       rho_g=case.fluid.density * G, control_name=control_name, at=args.at,
-                      start=args.energy_from)
+                      start=args.energy_from, upto=args.upto)
     if pair_plot is not None:
         save_figure(pair_plot[0], pair_plot[1][:, 0], args.fig_dir or out, "porous_bed_pressure_pairs.png",
                     title=f"pressure pairs 1 mm either side of the interface ({runs[0][1]}, "
@@ -522,6 +544,9 @@ def main():
                     help="--bed: the distance over the bed (m) from which the energy the theory's dissipation "
                          "leaves, and the energy rates, are counted (default 5: past the paddle's transients "
                          "in the shipped tank; a shorter bed needs less)")
+    ap.add_argument("--upto", type=float, default=np.inf,
+                    help="--bed with --member or several --control: compare the runs over the first UPTO metres of "
+                         "the bed only (to match a shorter tank's range)")
     args = ap.parse_args()
     (liu if args.liu else bed if args.bed else breakwater if args.breakwater else darcy)(args)
 
