@@ -298,9 +298,9 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name,
         print(f"\nBy the least-squares slope of ln(bed / control) over {common[0]:g}-{common[-1]:g} m ({len(common)} "
               f"gauges), against the theory's: each bed over the controls' mean takes "
               f"{', '.join(f'{v:.2f}' for v in shares)} of the theory's loss; {m:.2f} +- {se:.2f}.")
-    upto = common[-1] if common else np.inf
-    bed_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh, start=start), upto) for pr in bed_pr]
-    ctl_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=0.0, start=start), upto) for pr in ctl_pr]
+    last = common[-1] if common else np.inf
+    bed_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=kh, start=start), last) for pr in bed_pr]
+    ctl_e = [energy_slopes(energy_rows(pr, x_bed, h0=h0, hp=hp, kh=0.0, start=start), last) for pr in ctl_pr]
     if any(e is None for e in bed_e + ctl_e):
         return
     (ml, sl), (mg, sg) = mean_se([e[2] for e in bed_e]), mean_se([-e[2] for e in ctl_e])
@@ -542,8 +542,8 @@ def main():
                          f"{','.join(f'{d:g}' for d in TABLE_DISTANCES)}; the last gauge is always printed)")
     ap.add_argument("--energy-from", type=float, default=5.0,
                     help="--bed: the distance over the bed (m) from which the energy the theory's dissipation "
-                         "leaves, and the energy rates, are counted (default 5: past the paddle's transients "
-                         "in the shipped tank; a shorter bed needs less)")
+                         "leaves, and the energy rates, are counted (default 5: over the first metres past the step the "
+                         "wave is still taking its form and its records' energy rises, docs/porous.md \"Session 28\")")
     ap.add_argument("--upto", type=float, default=np.inf,
                     help="--bed with --member or several --control: compare the runs over the first UPTO metres of "
                          "the bed only (to match a shorter tank's range)")
