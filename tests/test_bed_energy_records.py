@@ -137,10 +137,10 @@ def test_the_share_by_slope_reads_one_for_beds_that_follow_the_theory_and_a_half
     """slope_shares: beds that follow the finite-depth theory at any constant scale (0.99, 1.01: a draw's
     offset does not enter a slope) read 1; a bed with half the conductivity reads about a half (the loss is
     nearly linear in K_h at these heights)."""
-    from validate_porous import crest_heights, slope_shares
+    from validate_porous import crests_by_distance, slope_shares
 
     def crests(pr, scale=1.0):
-        return {round(d, 6): scale * c / HI for d, c in crest_heights(pr, X_BED)}
+        return {d: scale * c for d, c in crests_by_distance(pr, X_BED, HI).items()}
 
     pr, _, kh = decaying_wave_records()
     half, _, _ = decaying_wave_records(kh_scale=0.5)

@@ -138,6 +138,12 @@ def crest_heights(pr, x_bed):
     return np.asarray([(d, c) for d, _, c, _ in crest_passages(pr, x_bed)])
 
 
+def crests_by_distance(pr, x_bed, hi=1.0):
+    """``{distance over the bed (rounded to 1e-6 m): crest height / hi}`` of the gauges the crest has passed
+    (:func:`crest_heights`): the keys on which runs are matched gauge by gauge."""
+    return {round(d, 6): c / hi for d, c in crest_heights(pr, x_bed)}
+
+
 def level_ahead(t, eta, t_crest):
     """The still level a gauge reads 1.5-2 s before the crest passes it (m)."""
     return float(np.nanmean(eta[(t > t_crest - 2.0) & (t < t_crest - 1.5)]))
@@ -265,20 +271,17 @@ def slope_shares(bed_crests, control_crests, distances, *, hi, h0, hp, kh):
 
 def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name, at=TABLE_DISTANCES, start=5.0,
                   upto=np.inf):
-    """The bed's runs from several starts (``particles.jitter``) against the control's: crest heights
-    (at the distances ``at`` and the last common gauge up to ``upto`` m), their share of the theory's loss
-    by slope (:func:`slope_shares`) and energy rates (from ``start`` m on, :func:`energy_rows`) as mean +-
-    standard error over the members, the bed over the control with the
-    errors combined, and the share of the finite-depth theory's loss (a single run is one draw: at
-    D0 = 0.02 m members differ by several per cent of H_i, docs/porous.md "Session 27")."""
+    """The bed's runs from several starts (``particles.jitter``) against the control's, as mean +- standard
+    error over the members (a single run is one draw: at D0 = 0.02 m members differ by several per cent of
+    H_i, docs/porous.md "Session 27"): crest heights at the distances ``at`` and the last common gauge up to
+    ``upto`` m, the bed over the control with the errors combined and its share of the finite-depth
+    theory's loss; that share by slope over every common gauge (:func:`slope_shares`); and the energy
+    rates from ``start`` m on (:func:`energy_rows`)."""
     from ispher.porous.wave_damping import solitary_attenuation
 
     bed_pr, ctl_pr = [load_run(f)["probes"] for f in beds], [load_run(f)["probes"] for f in controls]
-
-    def crests(pr):
-        return {round(d, 6): c / hi for d, c in crest_heights(pr, x_bed)}
-
-    bed_c, ctl_c = [crests(pr) for pr in bed_pr], [crests(pr) for pr in ctl_pr]
+    bed_c = [crests_by_distance(pr, x_bed, hi) for pr in bed_pr]
+    ctl_c = [crests_by_distance(pr, x_bed, hi) for pr in ctl_pr]
     common = sorted(d for d in set.intersection(*(set(c) for c in bed_c + ctl_c)) if d <= upto + 1e-9)
     print(f"\n### {len(beds)} bed run(s) against {len(controls)} {control_name} run(s): mean +- standard error\n\n"
           "| distance over the bed (m) | bed H/H_i | control H/H_i | bed / control | linear Darcy, finite depths "
@@ -335,7 +338,7 @@ def bed(args):
         c_probes = load_run(args.control[0])["probes"]
         names = sorted({describe_control(c) for c in args.control})
         control_name = names[0] if len(names) == 1 else "controls: " + "; ".join(names)
-        control = {round(d, 6): c for d, c in crest_heights(c_probes, x_bed)}
+        control = crests_by_distance(c_probes, x_bed)
         control_energy = energy_rows(c_probes, x_bed, h0=h0, hp=h_p, kh=0.0, start=args.energy_from)
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
