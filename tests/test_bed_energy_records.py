@@ -152,3 +152,35 @@ def test_the_share_by_slope_reads_one_for_beds_that_follow_the_theory_and_a_half
     # 0.995: crest heights are read from the gauges' datum, and the records' level 0.5 mm up flattens them
     assert shares[0] == pytest.approx(1.0, abs=0.01) and shares[1] == pytest.approx(shares[0], abs=1e-9)
     assert shares[2] == pytest.approx(0.5, abs=0.03)  # 0.512
+
+
+def test_the_resolution_plot_reads_each_set_of_runs_against_its_own_controls(tmp_path, capsys):
+    """``--series``: two sets of runs, each over its own controls: beds that follow the theory (0.99, 1.01) and
+    a bed with half the conductivity; each set's mean ratio and share by slope are its own (1 and about a half),
+    the figure is written, and a malformed option names what is expected."""
+    import argparse
+
+    from ispher.porous.wave_damping import solitary_attenuation
+    from validate_porous import plot_series, series_option
+
+    beds, controls, kh = _members(tmp_path)
+    half, _, _ = decaying_wave_records(kh_scale=0.5)
+    half_bed = _write_probes(tmp_path / "half", half)
+    label = "D0 = 0.01 m"
+    full = series_option(f"{label}={beds[0]},{beds[1]}:{controls[0]},{controls[1]}")
+    assert full == (label, beds, controls)  # the label may hold '='
+    read = plot_series([full, ("half K_h", [half_bed], controls[:1])], X_BED, hi=HI, h0=H0, hp=HP, kh=kh,
+                       fig_dir=tmp_path / "fig")
+    assert (tmp_path / "fig" / "porous_bed_resolution.png").stat().st_size > 10_000
+    d, ratio, se, shares = read[label]
+    theory = solitary_attenuation(d, hi=HI, h0=H0, hp=HP, conductivity=kh)
+    # the records' level 0.5 mm up adds 0.45 % of H_i to both crests, so the ratio sits a little above the theory
+    assert np.all(np.abs(ratio - theory) < 2.5e-3 + 0.0045 * (1 - theory)), (d, ratio - theory)
+    # members 0.99 and 1.01 (standard error 1 %) over controls 0.995 and 1.005 (0.5 %)
+    assert se == pytest.approx(ratio * np.hypot(0.01, 0.005), rel=1e-6)
+    assert np.mean(shares) == pytest.approx(1.0, abs=0.01)
+    assert read["half K_h"][3][0] == pytest.approx(0.5, abs=0.03)
+    out = capsys.readouterr().out
+    assert f"| {label} | 2 | 2 | 1-27 |" in out and "| half K_h | 1 | 1 |" in out
+    with pytest.raises(argparse.ArgumentTypeError, match="LABEL=BED"):
+        series_option("out/bed,out/ctl")

@@ -4,6 +4,7 @@ the Darcy-Forchheimer column.
     python tools/validate_porous.py --liu  [--out out/porous_liu] [--set KEY=VALUE ...] [--no-run]
     python tools/validate_porous.py --bed  [--out out/porous_bed] [--set ...] [--no-run]
                                     [--control DIR ...] [--member DIR ...] [--at 1,2,5] [--energy-from 5] [--upto 17]
+                                    [--series LABEL=BED[,BED...]:CONTROL[,CONTROL...] ...]
     python tools/validate_porous.py --darcy [--set KEY=VALUE ...]
     python tools/validate_porous.py --breakwater [--out out/porous_breakwater] [--set ...] [--no-run]
 
@@ -22,7 +23,9 @@ energy balance over the bed's and the water's finite depths (ispher.porous.wave_
 energy from each gauge's record (c times the integral of eta^2 over the crest's passage, kinetic
 = potential) against what that theory's dissipation, at the heights measured, leaves of it from
 5 m on, and the pressure pairs 1 mm either side of the interface (difference over the local peak
-dynamic pressure, goal under 5 %). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
+dynamic pressure, goal under 5 %); with ``--series`` (repeated: a set of bed runs and their controls, one set
+per D0 say) it plots each set's bed over control against distance in porous_bed_resolution.png and
+prints its share of the theory's loss by slope. ``--darcy`` runs the falling column of tests/test_porous.py and prints the
 measured speed against the Darcy-Forchheimer law. ``--breakwater`` runs
 cases/submerged_breakwater.yaml and plots the free surface at WG1 and WG2 (no measured series
 is in ../shared/reference: the plot is ispher's alone) and the pressure pair across the
@@ -269,6 +272,23 @@ def slope_shares(bed_crests, control_crests, distances, *, hi, h0, hp, kh):
             for b in bed_crests]
 
 
+def member_crests(bed_probes, control_probes, x_bed, hi, upto=np.inf):
+    """Per run ``{distance: H / H_i}`` for the bed's and the control's runs, and the distances (up to ``upto`` m)
+    whose gauges every run's crest passed."""
+    bed_c = [crests_by_distance(pr, x_bed, hi) for pr in bed_probes]
+    ctl_c = [crests_by_distance(pr, x_bed, hi) for pr in control_probes]
+    common = sorted(d for d in set.intersection(*(set(c) for c in bed_c + ctl_c)) if d <= upto + 1e-9)
+    return bed_c, ctl_c, common
+
+
+def members_ratio(bed_crests, control_crests, d):
+    """At distance ``d``: the bed's and the control's mean +- standard error, and the bed's mean over the
+    control's with the two errors combined."""
+    (mb, sb), (mc, sc) = mean_se([c[d] for c in bed_crests]), mean_se([c[d] for c in control_crests])
+    ratio = mb / mc
+    return (mb, sb), (mc, sc), (ratio, ratio * np.hypot(sb / mb, sc / mc))
+
+
 def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name, at=TABLE_DISTANCES, start=5.0,
                   upto=np.inf):
     """The bed's runs from several starts (``particles.jitter``) against the control's, as mean +- standard
@@ -280,18 +300,14 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name,
     from ispher.porous.wave_damping import solitary_attenuation
 
     bed_pr, ctl_pr = [load_run(f)["probes"] for f in beds], [load_run(f)["probes"] for f in controls]
-    bed_c = [crests_by_distance(pr, x_bed, hi) for pr in bed_pr]
-    ctl_c = [crests_by_distance(pr, x_bed, hi) for pr in ctl_pr]
-    common = sorted(d for d in set.intersection(*(set(c) for c in bed_c + ctl_c)) if d <= upto + 1e-9)
+    bed_c, ctl_c, common = member_crests(bed_pr, ctl_pr, x_bed, hi, upto)
     print(f"\n### {len(beds)} bed run(s) against {len(controls)} {control_name} run(s): mean +- standard error\n\n"
           "| distance over the bed (m) | bed H/H_i | control H/H_i | bed / control | linear Darcy, finite depths "
           "| share of the theory's loss |\n|---|---|---|---|---|---|")
     for d in common:
         if d not in at and d != common[-1]:
             continue
-        (mb, sb), (mc, sc) = mean_se([c[d] for c in bed_c]), mean_se([c[d] for c in ctl_c])
-        ratio = mb / mc
-        se = ratio * np.hypot(sb / mb, sc / mc)
+        (mb, sb), (mc, sc), (ratio, se) = members_ratio(bed_c, ctl_c, d)
         theory = float(solitary_attenuation(d, hi=hi, h0=h0, hp=hp, conductivity=kh))
         print(f"| {d:g} | {mb:.3f} +- {sb:.3f} | {mc:.3f} +- {sc:.3f} | {ratio:.3f} +- {se:.3f} | {theory:.3f} | "
               f"{(1 - ratio) / (1 - theory):.2f} +- {se / (1 - theory):.2f} |")
@@ -313,6 +329,45 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name,
           f"the control's gains {rho_g * mg:.2f} +- {rho_g * sg:.2f} (members: "
           f"{', '.join(f'{-rho_g * e[2]:.2f}' for e in ctl_e)}); the theory's dissipation takes {rho_g * taken:.2f}. "
           f"The bed's loss over the control's: {(ml + mg) / taken:.2f} +- {np.hypot(sl, sg) / taken:.2f} of it.")
+
+
+def plot_series(series, x_bed, *, hi, h0, hp, kh, fig_dir):
+    """``--series``: the bed over its control against distance, each series' members as mean +- standard error
+    (:func:`members_ratio`), one series per D0 say, with the finite-depth theory and Packwood & Peregrine; written
+    to fig_dir/porous_bed_resolution.png, and each series' share by slope (:func:`slope_shares`) printed and in
+    its label. Returns ``{label: (distances, ratio, standard error, shares)}``."""
+    from ispher.porous.wave_damping import packwood_peregrine, solitary_attenuation
+
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    read, far = {}, 0.0
+    print("\n| series | bed runs | control runs | gauges (m) | share of the theory's loss by slope |\n|---|---|---|---|---|")
+    for label, beds, controls in series:
+        bed_c, ctl_c, common = member_crests([load_run(f)["probes"] for f in beds],
+                                             [load_run(f)["probes"] for f in controls], x_bed, hi)
+        if len(common) < 3:
+            raise SystemExit(f"--series {label}: its runs share {len(common)} gauges over the bed; a slope needs 3")
+        ratio, se = np.array([members_ratio(bed_c, ctl_c, d)[2] for d in common]).T
+        shares = slope_shares(bed_c, ctl_c, common, hi=hi, h0=h0, hp=hp, kh=kh)
+        m, sm = mean_se(shares)
+        share = f"{m:.2f}" + (f" +- {sm:.2f}" if len(shares) > 1 else "")
+        print(f"| {label} | {len(beds)} | {len(controls)} | {common[0]:g}-{common[-1]:g} | {share} "
+              f"({', '.join(f'{v:.2f}' for v in shares)}) |")
+        ax.errorbar(common, ratio, yerr=se, fmt="o-", ms=3, capsize=2,
+                    label=f"{label}: {len(beds)} bed / {len(controls)} control runs, {share} of the theory's loss")
+        read[label] = (np.array(common), ratio, se, shares)
+        far = max(far, common[-1])
+    xx = np.linspace(0.0, far, 100)
+    ax.plot(xx, solitary_attenuation(xx, hi=hi, h0=h0, hp=hp, conductivity=kh), "k:",
+            label="linear Darcy with the finite depths (docs/porous.md)")
+    ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=hp, conductivity=kh), "k--",
+            label="Packwood & Peregrine (1980), as the thesis reads it (thin bed, long wave)")
+    ax.set_ylabel("H_bed / H_control (mean +- standard error)")
+    save_figure(fig, ax, fig_dir, "porous_bed_resolution.png",
+                title="porous bed over a solid-floor control, by resolution (share: least-squares slope of "
+                      "ln(bed / control) over the theory's)",
+                xlabel="distance travelled over the porous bed (m)")
+    return read
 
 
 def bed(args):
@@ -391,6 +446,8 @@ def bed(args):
         print_members([out] + args.member, args.control, x_bed, hi=hi, h0=h0, hp=h_p, kh=kh,
                       rho_g=case.fluid.density * G, control_name=control_name, at=args.at,
                       start=args.energy_from, upto=args.upto)
+    if args.series:
+        plot_series(args.series, x_bed, hi=hi, h0=h0, hp=h_p, kh=kh, fig_dir=args.fig_dir or out)
     if pair_plot is not None:
         save_figure(pair_plot[0], pair_plot[1][:, 0], args.fig_dir or out, "porous_bed_pressure_pairs.png",
                     title=f"pressure pairs 1 mm either side of the interface ({runs[0][1]}, "
@@ -518,6 +575,17 @@ def distances(text: str) -> tuple:
         raise argparse.ArgumentTypeError(f"{text!r}: expected distances in metres, a comma list such as 1,2.5,5")
 
 
+def series_option(text: str) -> tuple:
+    """``--series``' ``LABEL=BED[,BED...]:CONTROL[,CONTROL...]`` (run folders; the label may hold '=', the folders
+    may not)."""
+    label, _, runs = text.rpartition("=")
+    beds, _, controls = runs.partition(":")
+    if not (label and beds and controls):
+        raise argparse.ArgumentTypeError(f"{text!r}: expected LABEL=BED[,BED...]:CONTROL[,CONTROL...], such as "
+                                         "'D0 = 0.01 m=out/bed,out/bed_j1:out/ctl,out/ctl_j1'")
+    return label, [Path(b) for b in beds.split(",")], [Path(c) for c in controls.split(",")]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     what = ap.add_mutually_exclusive_group(required=True)
@@ -550,6 +618,11 @@ def main():
     ap.add_argument("--upto", type=float, default=np.inf,
                     help="--bed with --member or several --control: compare the runs over the first UPTO metres of "
                          "the bed only (to match a shorter tank's range)")
+    ap.add_argument("--series", type=series_option, action="append", default=[],
+                    help="--bed: LABEL=BED[,BED...]:CONTROL[,CONTROL...], a set of bed runs and their controls (one D0, "
+                         "several starts); repeat it for each set. Plots the bed over the control against distance, "
+                         "set by set, in porous_bed_resolution.png, and prints each set's share of the theory's loss "
+                         "by slope")
     args = ap.parse_args()
     (liu if args.liu else bed if args.bed else breakwater if args.breakwater else darcy)(args)
 
