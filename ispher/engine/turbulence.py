@@ -80,7 +80,8 @@ def _distance(dx, dy, h):
 def corrected_kernel_factors(x, volume, n_centre, offsets, indices, h, norm):
     """``L_a`` of every centre (n_centre, 2, 2): the inverse transpose of
     ``B_a = sum_b V_b (r_b - r_a) (x) grad_a W_ab`` over the centres ``b < n_centre``,
-    so that ``sum_b V_b (f_b - f_a) L_a grad_a W_ab`` is exact for linear ``f``.
+    so that ``sum_b V_b (f_b - f_a) L_a grad_a W_ab`` is exact for linear ``f`` (the kernel-gradient
+    correction of Bonet & Lok 1999, as in ``operators.renormalised_pressure_gradient``).
     A support more truncated than a quarter plane (smallest singular value of ``B_a`` below
     :data:`SUPPORT_MIN`, singular ``B_a`` included) gives ``L_a = 0``: no strain, no stress."""
     out = np.zeros((n_centre, 2, 2))

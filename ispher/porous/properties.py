@@ -37,7 +37,8 @@ def arbhabhirama_dinoy_cf(d50: float, porosity: float, permeability: float) -> f
 
 
 def hydraulic_conductivity(permeability: float, viscosity: float, g: float) -> float:
-    """``K_h = K_p g / nu`` (m/s), the Darcy conductivity of the Packwood & Peregrine theory."""
+    """``K_h = K_p g / nu`` (m/s), the Darcy conductivity of the Packwood & Peregrine (1980) theory
+    (FORMULAS.md, their ``C_s = 0.4 K_h h_p / (C_0 h0)``; thesis 6.5)."""
     return permeability * g / viscosity
 
 
