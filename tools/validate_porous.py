@@ -364,7 +364,7 @@ def plot_series(series, x_bed, *, hi, h0, hp, kh, fig_dir):
             label="Packwood & Peregrine (1980), as the thesis reads it (thin bed, long wave)")
     ax.set_ylabel("H_bed / H_control (mean +- standard error)")
     save_figure(fig, ax, fig_dir, "porous_bed_resolution.png",
-                title="porous bed over a solid-floor control, by resolution (share: least-squares slope of "
+                title="porous bed over its control, by resolution (share: least-squares slope of "
                       "ln(bed / control) over the theory's)",
                 xlabel="distance travelled over the porous bed (m)")
     return read
