@@ -331,13 +331,22 @@ def print_members(beds, controls, x_bed, *, hi, h0, hp, kh, rho_g, control_name,
           f"The bed's loss over the control's: {(ml + mg) / taken:.2f} +- {np.hypot(sl, sg) / taken:.2f} of it.")
 
 
+def plot_theories(ax, distance, *, hi, h0, hp, kh):
+    """H / H_i against ``distance`` over the bed by Packwood & Peregrine's formula and by the finite-depth
+    theory, the two references of the bed's plots."""
+    from ispher.porous.wave_damping import packwood_peregrine, solitary_attenuation
+
+    ax.plot(distance, packwood_peregrine(distance, hi=hi, h0=h0, hp=hp, conductivity=kh), "k--",
+            label="Packwood & Peregrine (1980), as the thesis reads it (thin bed, long wave)")
+    ax.plot(distance, solitary_attenuation(distance, hi=hi, h0=h0, hp=hp, conductivity=kh), "k:",
+            label="linear Darcy with the finite depths (docs/porous.md)")
+
+
 def plot_series(series, x_bed, *, hi, h0, hp, kh, fig_dir):
     """``--series``: the bed over its control against distance, each series' members as mean +- standard error
     (:func:`members_ratio`), one series per D0 say, with the finite-depth theory and Packwood & Peregrine; written
     to fig_dir/porous_bed_resolution.png, and each series' share by slope (:func:`slope_shares`) printed and in
     its label. Returns ``{label: (distances, ratio, standard error, shares)}``."""
-    from ispher.porous.wave_damping import packwood_peregrine, solitary_attenuation
-
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(8, 4.5))
     read, far = {}, 0.0
@@ -357,11 +366,7 @@ def plot_series(series, x_bed, *, hi, h0, hp, kh, fig_dir):
                     label=f"{label}: {len(beds)} bed / {len(controls)} control runs, {share} of the theory's loss")
         read[label] = (np.array(common), ratio, se, shares)
         far = max(far, common[-1])
-    xx = np.linspace(0.0, far, 100)
-    ax.plot(xx, solitary_attenuation(xx, hi=hi, h0=h0, hp=hp, conductivity=kh), "k:",
-            label="linear Darcy with the finite depths (docs/porous.md)")
-    ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=hp, conductivity=kh), "k--",
-            label="Packwood & Peregrine (1980), as the thesis reads it (thin bed, long wave)")
+    plot_theories(ax, np.linspace(0.0, far, 100), hi=hi, h0=h0, hp=hp, kh=kh)
     ax.set_ylabel("H_bed / H_control (mean +- standard error)")
     save_figure(fig, ax, fig_dir, "porous_bed_resolution.png",
                 title="porous bed over its control, by resolution (share: least-squares slope of "
@@ -455,11 +460,7 @@ def bed(args):
     print("\n(Packwood & Peregrine at 36 m: 0.694 by the formula, its thin-bed long-wave limit; with the "
           f"bed's and the water's finite depths (ispher.porous.wave_damping): "
           f"{solitary_attenuation(36.0, hi=hi, h0=h0, hp=h_p, conductivity=kh):.3f}; the thesis SPH: 0.672)")
-    xx = np.linspace(0, 38.0, 200)
-    ax.plot(xx, packwood_peregrine(xx, hi=hi, h0=h0, hp=h_p, conductivity=kh), "k--",
-            label="Packwood & Peregrine (1980), as the thesis reads it (thin bed, long wave)")
-    ax.plot(xx, solitary_attenuation(xx, hi=hi, h0=h0, hp=h_p, conductivity=kh), "k:",
-            label="linear Darcy with the finite depths (docs/porous.md)")
+    plot_theories(ax, np.linspace(0, 38.0, 200), hi=hi, h0=h0, hp=h_p, kh=kh)
     ax.plot([36.0], [0.672], "r^", label="thesis SPH at 36 m")
     ax.set_ylabel("H / H_i")
     if control:
