@@ -25,7 +25,8 @@ energy from each gauge's record (c times the integral of eta^2 over the crest's 
 5 m on, and the pressure pairs 1 mm either side of the interface (difference over the local peak
 dynamic pressure, goal under 5 %); with ``--series`` (repeated: a set of bed runs and their controls, one set
 per D0 say) it plots each set's bed over control against distance in porous_bed_resolution.png and
-prints its share of the theory's loss by slope. ``--darcy`` runs the falling column of tests/test_porous.py and prints the
+prints its share of the theory's loss by slope (into --fig-dir; --out's own single-run figures then go into --out,
+so that a --fig-dir of shipped figures keeps its porous_bed_attenuation.png). ``--darcy`` runs the falling column of tests/test_porous.py and prints the
 measured speed against the Darcy-Forchheimer law. ``--breakwater`` runs
 cases/submerged_breakwater.yaml and plots the free surface at WG1 and WG2 (no measured series
 is in ../shared/reference: the plot is ispher's alone) and the pressure pair across the
@@ -451,10 +452,12 @@ def bed(args):
         print_members([out] + args.member, args.control, x_bed, hi=hi, h0=h0, hp=h_p, kh=kh,
                       rho_g=case.fluid.density * G, control_name=control_name, at=args.at,
                       start=args.energy_from, upto=args.upto)
+    # with --series, --fig-dir is the resolution figure's; --out's single-run figures stay in --out
+    single_dir = out if args.series else (args.fig_dir or out)
     if args.series:
         plot_series(args.series, x_bed, hi=hi, h0=h0, hp=h_p, kh=kh, fig_dir=args.fig_dir or out)
     if pair_plot is not None:
-        save_figure(pair_plot[0], pair_plot[1][:, 0], args.fig_dir or out, "porous_bed_pressure_pairs.png",
+        save_figure(pair_plot[0], pair_plot[1][:, 0], single_dir, "porous_bed_pressure_pairs.png",
                     title=f"pressure pairs 1 mm either side of the interface ({runs[0][1]}, "
                     f"D0 = {case.particles.spacing:g} m)", xlabel="t (s)")
     print("\n(Packwood & Peregrine at 36 m: 0.694 by the formula, its thin-bed long-wave limit; with the "
@@ -468,7 +471,7 @@ def bed(args):
         ax.plot(cd, np.array([control[d] for d in cd]) / hi, "x:", ms=3, color="grey",
                 label=f"{control_name}: H/H_i")
     ax.set_ylim(0, 1.25)
-    save_figure(fig, ax, args.fig_dir or out, "porous_bed_attenuation.png",
+    save_figure(fig, ax, single_dir, "porous_bed_attenuation.png",
                 title="solitary wave over a porous bed: crest height against distance",
                 xlabel="distance travelled over the porous bed (m)")
 
