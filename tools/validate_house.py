@@ -117,8 +117,9 @@ def report_position(ax, parent: Path, hr: float, label: str | None, tau: float) 
     (tr, fr), (tl, fl) = hit["raw"], hit["later"]
     tm, fm = hit["means"][MEAN_WINDOW]
     wider = ", ".join(f"{v:.3f} as a {w:g} s mean" for w, (_, v) in hit["means"].items() if w != MEAN_WINDOW)
+    d0 = run_spacing(folder)
     line = (f"h = {hr:+.2f} R ({hr * R_RANS:+.2f} m): {s.get('status')} to {t[-1]:.2f} s "
-            f"(D0 = {run_spacing(folder):g} m, {s.get('n_steps')} steps, {s.get('n_fluid')} fluid, {s.get('wall_time_s') or float('nan'):.0f} s wall); "
+            f"(D0 = {d0:g} m, {s.get('n_steps')} steps, {s.get('n_fluid')} fluid, {s.get('wall_time_s') or float('nan'):.0f} s wall); "
             f"still water {hit['still']:.4f}; first impact (arrival at t sqrt(g/d) = {hit['t0'] / tau:.1f}): peak "
             f"{fr:.3f} raw at {tr / tau:.1f}, {fm:.3f} as a {MEAN_WINDOW:g} s mean at {tm / tau:.1f} ({wider}); "
             "later: " + (f"{fl:.3f} as a mean at {tl / tau:.1f}" if np.isfinite(fl) else "none"))
@@ -130,7 +131,7 @@ def report_position(ax, parent: Path, hr: float, label: str | None, tau: float) 
     if s.get("status") != "ok":
         line += f"\n    stopped: {s.get('reason')}"
     print(line)
-    name = f"h = {hr:+.2f} R" + (f", {label}" if label else "")
+    name = f"h = {hr:+.2f} R, " + (label or f"D0 = {d0:g} m")
     ax.plot(t / tau, running_mean(t, f, MEAN_WINDOW), ls="--" if label else "-", label=name)
 
 
