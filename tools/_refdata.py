@@ -141,6 +141,11 @@ def add_run_options(ap, *, out_help: str) -> None:
     ap.add_argument("--fig-dir", default=None, help="where the PNG goes (default: --out)")
 
 
+def overlays(also: Sequence[str]) -> list[tuple[str, str]]:
+    """``--also`` values, ``DIR`` or ``DIR=LABEL``, as (folder, label) pairs (the label defaults to DIR)."""
+    return [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in also]
+
+
 def load_run(folder: str | Path) -> dict:
     """A member's summary.json (empty if it never finished), probes.csv and diagnostics.csv."""
     import json

@@ -27,7 +27,8 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tools"))
-from _refdata import add_run_options, load_run, peak, pyplot, run_case, running_mean, save_figure  # noqa: E402
+from _refdata import (add_run_options, load_run, overlays, peak, pyplot, run_case, running_mean,  # noqa: E402
+                      save_figure)
 
 CASE = ROOT / "cases" / "solitary_runup_house.yaml"
 R_RANS = 2.52  # m, run-up without the house (thesis 4.3, RANS)
@@ -46,9 +47,9 @@ def folder_for(out: Path, h_over_r: float) -> Path:
 def first_impact(t: np.ndarray, f: np.ndarray) -> dict | None:
     """The first impact of a force record ``f(t)``: the wave has arrived at ``t0`` when the 0.1 s running mean
     first rises ARRIVAL_RISE above its still-water value (the median over the record's first half); the
-    impact is the IMPACT_WINDOW seconds from t0. Returns the still value, t0, the raw peak, the peaks of the
-    0.1, 0.5 and 1 s running means (each ``(time, value)``) in that window and the 0.1 s mean's largest later
-    peak; None if the mean never rises."""
+    impact is the IMPACT_WINDOW seconds from t0. Returns the 0.1 s mean itself, the still value, t0, the raw
+    peak, the peaks of the 0.1, 0.5 and 1 s running means (each ``(time, value)``) in that window and the 0.1 s
+    mean's largest later peak; None if the mean never rises."""
     mean = running_mean(t, f, MEAN_WINDOW)
     still = float(np.median(mean[t < 0.5 * t[-1]]))  # before the wave arrives: the hydrostatic load
     hit = np.flatnonzero(mean > still + ARRIVAL_RISE)
@@ -56,7 +57,7 @@ def first_impact(t: np.ndarray, f: np.ndarray) -> dict | None:
         return None
     t0 = float(t[hit[0]])
     window = (t0, t0 + IMPACT_WINDOW)
-    return {"still": still, "t0": t0, "raw": peak(t, f, *window), "later": peak(t, mean, window[1], t[-1]),
+    return {"mean": mean, "still": still, "t0": t0, "raw": peak(t, f, *window), "later": peak(t, mean, window[1], t[-1]),
             "means": {w: peak(t, mean if w == MEAN_WINDOW else running_mean(t, f, w), *window)
                       for w in (MEAN_WINDOW, 0.5, 1.0)}}
 
@@ -79,7 +80,7 @@ def main():
     fig, ax = plt.subplots(figsize=(8, 4))
     tau = math.sqrt(D / G)
     print(f"\nF_house = F / (rho g d^2) on the weather face; time in sqrt(d/g) = {tau:.3f} s")
-    sets = [(out, None)] + [(Path(a.split("=", 1)[0]), a.split("=", 1)[1] if "=" in a else a) for a in args.also]
+    sets = [(out, None)] + [(Path(folder), label) for folder, label in overlays(args.also)]
     for parent, label in sets:
         if label is not None:
             print(f"\n{label} ({parent}):")
@@ -94,10 +95,10 @@ def main():
 
 def run_spacing(folder: Path) -> float:
     """The particle spacing D0 of the run in ``folder`` (its resolved case.yaml), nan if it has none."""
-    import yaml
+    from ispher.case import load_case
 
     case = folder / "case.yaml"
-    return float(yaml.safe_load(case.read_text())["particles"]["spacing"]) if case.exists() else float("nan")
+    return load_case(case).particles.spacing if case.exists() else float("nan")
 
 
 def report_position(ax, parent: Path, hr: float, label: str | None, tau: float) -> None:
@@ -132,7 +133,7 @@ def report_position(ax, parent: Path, hr: float, label: str | None, tau: float) 
         line += f"\n    stopped: {s.get('reason')}"
     print(line)
     name = f"h = {hr:+.2f} R, " + (label or f"D0 = {d0:g} m")
-    ax.plot(t / tau, running_mean(t, f, MEAN_WINDOW), ls="--" if label else "-", label=name)
+    ax.plot(t / tau, hit["mean"], ls="--" if label else "-", label=name)
 
 
 if __name__ == "__main__":

@@ -46,7 +46,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tools"))
-from _refdata import load_run, particle_frames, pyplot, run_case, save_figure  # noqa: E402
+from _refdata import load_run, overlays, particle_frames, pyplot, run_case, save_figure  # noqa: E402
 
 LIU = ROOT.parent / "shared" / "reference" / "liu1999_porous_dambreak_olaflow"
 LIU_TIMES = {"b1": 0.0, "b2": 0.35, "b3": 0.75, "b4": 1.15, "b5": 1.55, "b6": 1.95}
@@ -114,11 +114,6 @@ def liu(args):
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
     print(f"wrote {path}")
-
-
-def overlays(also):
-    """``--also`` values, ``DIR`` or ``DIR=LABEL``, as (folder, label) pairs."""
-    return [tuple(a.split("=", 1)) if "=" in a else (a, a) for a in also]
 
 
 def crest_passages(pr, x_bed):
